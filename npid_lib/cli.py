@@ -1,0 +1,61 @@
+"""Command line: ``python -m npid_lib <command> ...``.
+
+Each command lives in its own module ``npid_lib.cli_<name>`` that defines
+
+* ``add_parser(subparsers)`` adding its ``argparse`` sub-parser, and
+* ``run(args) -> int`` doing the work (printing to stdout).
+
+Bad input anywhere (an argparse error, a ``ValueError`` from the library, an unreadable
+file) is reported as one line on stderr, ``npid <command>: error: <what>``, with exit
+status 2 and no traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: Command modules, in the order ``--help`` lists them.
+COMMAND_MODULES = [
+    "npid_lib.cli_design",
+]
+
+
+class UsageError(ValueError):
+    """Bad command-line input; its message is printed as the one error line."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are a single line on stderr and exit status 2."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        raise UsageError(message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="python -m npid_lib",
+        description="NPID control after Armstrong, Neevel & Kusik (ICRA 1999).",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = next((a for a in argv if not a.startswith("-")), None)
+    prog = f"npid {command}" if command else "npid"
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        return int(args.run(args) or 0)
+    except (UsageError, ValueError, OSError) as exc:
+        message = " ".join(str(exc).split())  # one line, whatever the message held
+        print(f"{prog}: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130

@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PORT   ?= 8888
 SANITIZE := tests/nbval_sanitize.cfg
-NBVAL  := --nbval --nbval-current-env --sanitize-with $(SANITIZE) -p no:cacheprovider
+NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with $(SANITIZE) -p no:cacheprovider
 
 .PHONY: lab test test-lib test-notebooks test-browser benchmarks notebooks clean venv
 
@@ -25,19 +25,20 @@ lab: $(STAMP)
 	  --ServerApp.root_dir=notebooks
 
 ## make test: library tests, then every notebook under strict nbval (stored outputs compared).
+# Notebooks run WITHOUT MPLBACKEND=Agg so that the kernel's inline backend emits the PNG figures.
 test: test-lib test-notebooks
 
 test-lib: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests -p no:cacheprovider
 
 test-notebooks: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest $(NBVAL) notebooks
+	$(BIN)/python -m pytest $(NBVAL) notebooks
 
 ## Re-execute every notebook in place (fresh kernel, pinned environment) to refresh stored outputs.
 notebooks: $(STAMP)
 	cd notebooks && for nb in [0-9]*.ipynb; do \
 	  echo "executing $$nb"; \
-	  MPLBACKEND=Agg ../$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
+	  ../$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	    --ExecutePreprocessor.kernel_name=python3 --ExecutePreprocessor.timeout=600 "$$nb" || exit 1; \
 	done
 

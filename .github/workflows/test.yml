@@ -1,0 +1,24 @@
+# The same check as .ci/run, for forks of the suite: `make test` on every push and pull
+# request, and weekly so that a breaking upstream release is noticed even when nothing changed.
+name: test
+on:
+  push:
+  pull_request:
+  schedule:
+    - cron: "17 5 * * 1"   # Mondays 05:17 UTC
+  workflow_dispatch:
+jobs:
+  test:
+    runs-on: ubuntu-24.04
+    timeout-minutes: 90
+    steps:
+      - uses: actions/checkout@v4
+      - uses: actions/setup-python@v5
+        with:
+          python-version: "3.11"
+      - name: Headless Chromium for the browser tests
+        run: sudo apt-get update && sudo apt-get install -y chromium || sudo apt-get install -y chromium-browser
+      - name: make test
+        env:
+          CI: "true"
+        run: make test

@@ -1,0 +1,139 @@
+"""The NPID controller of Section 6 as it ran on the servo, in error coordinates (Eqns 19-20).
+
+At each sample k (period Ts) the controller reads the measured velocity and position and forms
+
+    x~ = [edot, e, int e] = x_d - x_measured                                   (Eqn 20)
+    q1 = x~' Q_k1 x~ / ||x~||   (0 at x~ = 0; Q_k1 scaled to norm 1)           (Eqn 35)
+    q1f = q1f + alpha (q1 - q1f),  alpha = 1 - exp(-Ts / tau)   (Section 6.1 low-pass)
+    k1 = m1 q1f / (q1f + q0) if q1f > 0 else 0        (Eqn 35 and the switch rule, Eqn 26)
+    u = sat( (K0 + k1 K1) x~ )                                                  (Eqns 6, 19)
+
+The integral state int e is kept by the forward rectangle rule, int e_{k+1} = int e_k + Ts e_k
+(int e_0 = 0), on the measured error: the paper implemented the design as a PID on measured
+signals, and integrating the error (rather than mixing an exact int y_d with a summed
+measured y) leaves no O(Ts) bias between the two. The low-pass filter starts at rest
+(q1f = 0 before the first sample). m1 = 0 gives the linear PID baseline K0.
+
+Defaults: K0 = [2.778, 33.33, 100] as printed, K1 = [0, 33.33, 0], Q_k1 of the NPIDDesign of
+Section 6 (Q_L = I), q0 = 0.006, filter time constant 10 ms (it averages the 36.5 mrad/s
+tachometer quantization over about 10 samples while adding only 0.15 rad of lag at the
+15 rad/s top of Figure 5, far below the 0.324 s time-to-arrive of the sector boundary).
+
+This module is numerical only; it draws nothing.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from . import _checks
+from .srv02b import K0_PRINTED, K1 as K1_PAPER
+
+
+@functools.lru_cache(maxsize=1)
+def _paper_Q_k1() -> tuple:
+    from .srv02b import paper_design
+
+    return tuple(map(tuple, paper_design().Q_k[0]))
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Settings of the NPID controller of Section 6.
+
+    Parameters
+    ----------
+    m1 : float
+        Maximum high-gain coefficient of Eqn (35), >= 0 [1]; 0 is the linear PID.
+    q0 : float
+        Transition width of Eqn (35), > 0 [state units] (paper: 0.006).
+    q1_filter_tau : float
+        Time constant of the first-order low-pass on q1 [s], >= 0 (0: no filter).
+    K0 : (3,) tuple
+        Low-gain PID [kd V s/rad, kp V/rad, ki V/(rad s)] (printed [2.778, 33.33, 100]).
+    K1 : (3,) tuple
+        High-gain direction [V s/rad, V/rad, V/(rad s)] (paper [0, 33.33, 0]).
+    Q_k1 : (3, 3) tuple
+        Switching matrix of Eqn (34), norm 1 (default from ``paper_design()``).
+    delay_samples : int
+        Computation delay: the command computed at sample k is applied over
+        [t_{k+d}, t_{k+d+1}) (0: applied at once; 1: the paper-era one-sample delay). Before
+        the first command arrives the amplifier outputs 0 V.
+    """
+
+    m1: float = 0.0
+    q0: float = 0.006
+    q1_filter_tau: float = 0.01
+    K0: tuple = tuple(float(v) for v in K0_PRINTED)
+    K1: tuple = tuple(float(v) for v in K1_PAPER)
+    Q_k1: tuple = field(default_factory=_paper_Q_k1)
+    delay_samples: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "m1", _checks.nonnegative("m1", self.m1))
+        object.__setattr__(self, "q0", _checks.positive("q0", self.q0))
+        object.__setattr__(self, "q1_filter_tau", _checks.nonnegative("q1_filter_tau", self.q1_filter_tau))
+        object.__setattr__(self, "K0", tuple(_checks.row("K0", self.K0, 3).ravel().tolist()))
+        object.__setattr__(self, "K1", tuple(_checks.row("K1", self.K1, 3).ravel().tolist()))
+        Q = _checks.square_matrix("Q_k1", self.Q_k1, 3)
+        if not np.allclose(Q, Q.T):
+            raise ValueError("Q_k1: expected a symmetric matrix")
+        object.__setattr__(self, "Q_k1", tuple(map(tuple, Q.tolist())))
+        d = self.delay_samples
+        if isinstance(d, bool) or not isinstance(d, (int, np.integer)) or d < 0:
+            raise ValueError(f"delay_samples: expected an integer >= 0, got {d!r}")
+        object.__setattr__(self, "delay_samples", int(d))
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K0 (3,), K1 (3,) and Q_k1 (3, 3) as float arrays."""
+        return np.array(self.K0), np.array(self.K1), np.array(self.Q_k1)
+
+    def alpha(self, ts: float) -> float:
+        """Filter coefficient 1 - exp(-Ts / tau) for sample period ts [s] (1 without filter)."""
+        return 1.0 if self.q1_filter_tau == 0 else -math.expm1(-ts / self.q1_filter_tau)
+
+
+@numba.njit(cache=True)
+def control_law(ed, e, ie, q1f, alpha, K0, K1, Q, m1, q0, u_max):
+    """One sample of the NPID law (Eqns 6, 19, 20, 35) on measured errors.
+
+    Parameters
+    ----------
+    ed, e, ie : float
+        Measured edot [rad/s], e [rad], int e [rad s].
+    q1f : float
+        Filtered q1 from the previous sample.
+    alpha : float
+        Low-pass coefficient in (0, 1].
+    K0, K1 : (3,) arrays
+        Gains [V s/rad, V/rad, V/(rad s)].
+    Q : (3, 3) array
+        Q_k1 of Eqn (34).
+    m1, q0 : float
+        Eqn (35) parameters.
+    u_max : float
+        Saturation [V].
+
+    Returns
+    -------
+    u, q1, q1f, k1 : float
+        Saturated command [V], raw and filtered q1, and the high-gain coefficient.
+    """
+    nrm = math.sqrt(ed * ed + e * e + ie * ie)
+    q1 = 0.0
+    if nrm > 0.0:
+        qf = (Q[0, 0] * ed * ed + Q[1, 1] * e * e + Q[2, 2] * ie * ie
+              + 2.0 * (Q[0, 1] * ed * e + Q[0, 2] * ed * ie + Q[1, 2] * e * ie))
+        q1 = qf / nrm
+    q1f = q1f + alpha * (q1 - q1f)
+    k1 = m1 * q1f / (q1f + q0) if q1f > 0.0 else 0.0
+    u = (K0[0] + k1 * K1[0]) * ed + (K0[1] + k1 * K1[1]) * e + (K0[2] + k1 * K1[2]) * ie
+    if u > u_max:
+        u = u_max
+    elif u < -u_max:
+        u = -u_max
+    return u, q1, q1f, k1

@@ -1,0 +1,94 @@
+"""Plotting helpers for the theory notebooks (02-06). Each takes ``ax=None`` (a new figure's
+axes), returns the artists it drew, never calls ``plt.show()`` and leaves global state alone.
+"""
+from __future__ import annotations
+
+from typing import Optional, Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def _axes(ax):
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.0, 3.2))
+    return ax
+
+
+def plot_phase_response(sim, ax=None, label: Optional[str] = None, shade_stiff: bool = True,
+                        k_soft: Optional[float] = None, **line_kw) -> list:
+    """e(t) of a :class:`~npid_lib.phase_rule.PhaseRuleSimulation`, stiff-spring intervals shaded.
+
+    Parameters
+    ----------
+    sim : PhaseRuleSimulation
+        The run to draw.
+    ax : matplotlib Axes, optional
+    label : str, optional
+        Legend label of the line.
+    shade_stiff : bool
+        Shade the intervals where k_p > k_soft.
+    k_soft : float, optional
+        The soft stiffness [N/m]; default the smallest k_p in the run.
+    """
+    ax = _axes(ax)
+    artists = ax.plot(sim.t, sim.e, label=label, **line_kw)
+    if shade_stiff:
+        soft = np.min(sim.k_p) if k_soft is None else k_soft
+        stiff = sim.k_p > soft
+        artists.append(ax.fill_between(sim.t, 0, 1, where=stiff, transform=ax.get_xaxis_transform(),
+                                       color=artists[0].get_color(), alpha=0.12, linewidth=0))
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("e [m]")
+    ax.axhline(0.0, color="0.6", linewidth=0.6)
+    return artists
+
+
+def plot_half_cycle_energy(sim, ax=None, label: Optional[str] = None, **kw) -> list:
+    """Energy at each zero crossing of e (one point per half cycle), log scale."""
+    ax = _axes(ax)
+    idx = np.arange(len(sim.crossing_energies))
+    artists = ax.semilogy(idx, sim.crossing_energies, marker="o", label=label, **kw)
+    ax.set_xlabel("half cycle")
+    ax.set_ylabel("energy at e = 0 [J]")
+    return artists
+
+
+def plot_lyapunov(t, V, ax=None, label: Optional[str] = None, log: bool = True, **kw) -> list:
+    """V(t) [state units^2 P]; log scale by default (V > 0 away from the origin)."""
+    ax = _axes(ax)
+    fn = ax.semilogy if log else ax.plot
+    artists = fn(t, V, label=label, **kw)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("V = x' P x")
+    return artists
+
+
+def plot_error_norm(t, norm, ax=None, x_bar: Optional[float] = None, ultimate: Optional[float] = None,
+                    label: Optional[str] = None, **kw) -> list:
+    """||x~(t)|| with the Eqn (27) radius x-bar and (optionally) the ultimate bound as lines."""
+    ax = _axes(ax)
+    artists = ax.semilogy(t, norm, label=label, **kw)
+    if x_bar is not None:
+        artists.append(ax.axhline(x_bar, color="k", linestyle="--", linewidth=1.0, label="x-bar, Eqn (27)"))
+    if ultimate is not None:
+        artists.append(ax.axhline(ultimate, color="k", linestyle=":", linewidth=1.0,
+                                  label="ultimate bound (V-level set)"))
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("||x~||")
+    return artists
+
+
+def plot_curves(x, ys: Sequence, labels: Sequence[str], ax=None, xlabel: str = "", ylabel: str = "",
+                marks: Optional[Sequence[tuple]] = None) -> list:
+    """Several y(x) curves on one axes, with optional marked points (x, y, text)."""
+    ax = _axes(ax)
+    artists = []
+    for y, lab in zip(ys, labels):
+        artists += ax.plot(x, y, label=lab)
+    for mx, my, text in marks or []:
+        artists += ax.plot([mx], [my], "ko")
+        artists.append(ax.annotate(text, (mx, my), textcoords="offset points", xytext=(6, 6)))
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    return artists

@@ -18,6 +18,7 @@ import sys
 #: Command modules, in the order ``--help`` lists them.
 COMMAND_MODULES = [
     "npid_lib.cli_design",
+    "npid_lib.cli_simulate",
 ]
 
 

@@ -1,0 +1,55 @@
+"""``python -m npid_lib simulate``: output, agreement with the library, bad values (exit 2)."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from npid_lib.simulate import METRIC_KEYS, simulate, steady_state_metrics
+
+
+def _run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "npid_lib", "simulate", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_json_output_is_the_library_metrics():
+    p = _run("--freq", "3", "--amplitude", "0.2", "--m1", "2", "--q0", "0.006", "--duration", "6", "--json")
+    assert p.returncode == 0, p.stderr
+    got = json.loads(p.stdout)
+    assert tuple(got) == METRIC_KEYS
+    want = steady_state_metrics(simulate(freq=3.0, amplitude=0.2, m1=2.0, q0=0.006, duration=6.0))
+    assert got == pytest.approx(want, rel=1e-12)
+
+
+def test_text_output_and_switches():
+    p = _run("--freq", "2", "--duration", "5", "--ts", "0.002", "--no-friction", "--no-quantization", "--seed", "1")
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert [ln.split()[0] for ln in lines] == list(METRIC_KEYS)
+    want = steady_state_metrics(simulate(freq=2.0, duration=5.0, ts=0.002, friction=False, quantization=False))
+    assert float(lines[0].split()[1]) == pytest.approx(want["rms_error_rad"], rel=1e-5)
+
+
+@pytest.mark.parametrize("args, flag", [
+    (("--duration", "-1"), "--duration"),
+    (("--q0", "0"), "--q0"),
+    (("--q0", "-0.1"), "--q0"),
+    (("--ts", "0"), "--ts"),
+    (("--ts", "0.0007"), "--ts"),
+    (("--amplitude", "-0.2"), "--amplitude"),
+    (("--freq", "0"), "--freq"),
+    (("--freq", "nan"), "--freq"),
+    (("--m1", "-1"), "--m1"),
+    (("--settle", "20"), "--settle"),
+    (("--seed", "-3"), "--seed"),
+    (("--freq", "abc"), "--freq"),
+])
+def test_bad_values_one_line_on_stderr_exit_2(args, flag):
+    p = _run(*args)
+    assert p.returncode == 2
+    assert p.stdout == ""
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("npid simulate: error:") and flag in lines[0]

@@ -14,9 +14,12 @@ discontinuous):
   boundary, the right-hand side is continuous, and a single ``solve_ivp`` run is used.
 * **switched** (``q0=None``): s_i jumps between 0 and 1 on x~' Q_ki x~ = 0. The mode is frozen
   between crossings, each crossing is located with a ``solve_ivp`` event (terminal, one
-  direction at a time) and integration restarts in the new mode. A sliding motion on the
-  boundary shows as ever shorter segments; after ``max_switches`` a ``RuntimeError`` says so
-  (use the smooth form then).
+  direction at a time) and integration restarts in the new mode. Where both modes push the
+  state back onto the boundary the motion slides along it (Filippov [18]): the sliding term's
+  coefficient is then the equivalent value in [0, k_i] that keeps x~' Q_ki x~ = 0, and the
+  slide ends when that value reaches 0 or k_i. One term may slide at a time; two at once, or
+  more than ``max_switches`` crossings, raise ``RuntimeError`` (use the smooth form then).
+  On the boundary the high-gain term adds nothing to Vdot, so Theorem 1's bound still holds.
 
 Both use DOP853 with tight tolerances (default rtol 1e-10, atol 1e-12).
 """
@@ -241,55 +244,144 @@ def simulate(
         samples.append((sol.t, sol.y.T, s_coeff))
     else:
         t0, x = 0.0, x0.copy()
-        e0 = ref(0.0)[0] - x
-        side = sector(e0) >= 0
+        side = sector(ref(0.0)[0] - x) >= 0  # which side of each x' Q_ki x = 0 the state is on
+        sliding: Optional[int] = None  # index of the term sliding on its boundary (Filippov)
         while t0 < t_end:
             s_vals = allowed(side)
-
-            def s_coeff(e, s_vals=s_vals):
-                return s_vals * raw(e)
-
+            s_coeff = _mode_coefficients(s_vals, raw, sliding, lambda t, x: ref(t), A, B, K0, K_hi, Qs)
             events = []
             for i in range(m):
+                if i == sliding:
+                    continue
                 def ev(t, x, i=i):
                     return sector(ref(t)[0] - x)[i]
                 ev.terminal = True
                 ev.direction = -1.0 if side[i] else 1.0
-                events.append(ev)
-            sol = solve_ivp(lambda t, x, s_coeff=s_coeff: field(t, x, s_coeff)[0], (t0, t_end), x,
-                            method="DOP853", events=events, dense_output=True, rtol=rtol, atol=atol)
+                events.append(("cross", i, ev))
+            if sliding is not None:
+                for bound in ("low", "high"):
+                    def ev(t, x, bound=bound, s_coeff=s_coeff):
+                        e = ref(t)[0] - x
+                        c = s_coeff.equivalent(t, x)
+                        return c if bound == "low" else raw(e)[sliding] - c
+                    ev.terminal = True
+                    ev.direction = -1.0
+                    events.append((bound, sliding, ev))
+            sol = solve_ivp(lambda t, x, s_coeff=s_coeff: field(t, x, s_coeff.at(t, x))[0], (t0, t_end), x,
+                            method="DOP853", events=[e[2] for e in events] or None, dense_output=True,
+                            rtol=rtol, atol=atol)
             if not sol.success and sol.status != 1:
                 raise RuntimeError(f"solve_ivp failed: {sol.message}")
             t1 = sol.t[-1]
-            last = t1 >= t_end
+            last = sol.status == 0
             mask = (t_eval >= t0) & ((t_eval < t1) | (last & (t_eval <= t1)))
             if np.any(mask):
                 samples.append((t_eval[mask], sol.sol(t_eval[mask]).T, s_coeff))
-            if sol.status == 1:
-                for i in range(m):
-                    if sol.t_events[i].size:
-                        side[i] = not side[i]
-                switches += 1
-                if switches > max_switches:
-                    raise RuntimeError(
-                        f"max_switches: more than {max_switches} sector crossings by t = {t1:.6g} s "
-                        "(a sliding motion on x' Q_k x = 0); use the smooth form (q0 > 0)"
-                    )
-                x = sol.y[:, -1]
-            t0 = t1
             if last:
                 break
-
+            x = sol.y[:, -1]
+            fired = [events[j] for j in range(len(events)) if sol.t_events[j].size]
+            for kind, i, _ in fired:
+                if kind == "cross":
+                    if sliding is not None:
+                        raise RuntimeError(
+                            f"max_switches: two high-gain terms on their sector boundaries at t = {t1:.6g} s; "
+                            "use the smooth form (q0 > 0)"
+                        )
+                    new = _after_crossing(i, t1, x, not side[i], side, allowed, raw, ref, A, B, K0, K_hi, Qs)
+                    if new == "slide":
+                        sliding = i
+                    else:
+                        side[i] = new
+                else:  # leaving the sliding motion on the side whose coefficient was reached
+                    c_pos = allowed(np.ones(m, bool))[i]
+                    reached_high = kind == "high"
+                    side[i] = bool(c_pos) == reached_high
+                    sliding = None
+            switches += 1
+            if switches > max_switches:
+                raise RuntimeError(
+                    f"max_switches: more than {max_switches} sector crossings by t = {t1:.6g} s; "
+                    "use the smooth form (q0 > 0)"
+                )
+            t0 = t1
     ts, xs, xds, es, Vs, Vds, ks, us = [], [], [], [], [], [], [], []
     for times, states, s_coeff in samples:
         for t, x in zip(times, states):
-            xdot, e, xdd, kc, u = field(t, x, s_coeff)
+            fn = s_coeff.at(t, x) if isinstance(s_coeff, _Mode) else s_coeff
+            xdot, e, xdd, kc, u = field(t, x, fn)
             edot = xdd - xdot
             ts.append(t); xs.append(x); xds.append(e + x); es.append(e)
             Vs.append(e @ P @ e); Vds.append(2.0 * e @ P @ edot); ks.append(kc); us.append(u)
     return Simulation(np.array(ts), np.array(xs), np.array(xds), np.array(es), np.array(Vs),
                       np.array(Vds), np.array(ks), np.array(us), switches,
                       "smooth" if smooth else "switched")
+
+
+class _Mode:
+    """Coefficients s_i k_i of one switched segment; the sliding term uses the Filippov value."""
+
+    def __init__(self, s_vals, raw, sliding, ref, A, B, K0, K_hi, Qs):
+        self.s_vals, self.raw, self.sliding, self.ref = s_vals, raw, sliding, ref
+        self.A, self.B, self.K0, self.K_hi, self.Qs = A, B, K0, K_hi, Qs
+
+    def equivalent(self, t, x) -> float:
+        """The coefficient of the sliding term that keeps d/dt (x~' Q_k x~) = 0 (Filippov)."""
+        i = self.sliding
+        xd, xdd = self.ref(t, x)
+        e = xd - x
+        base = self.s_vals * self.raw(e)
+        base[i] = 0.0
+        a, g = _qdot_parts(i, x, e, xdd, base, self.A, self.B, self.K0, self.K_hi, self.Qs)
+        return a / g if g != 0 else np.inf
+
+    def at(self, t, x):
+        if self.sliding is None:
+            return lambda e: self.s_vals * self.raw(e)
+        c_eq = self.equivalent(t, x)
+
+        def coeff(e):
+            out = self.s_vals * self.raw(e)
+            out[self.sliding] = min(max(c_eq, 0.0), self.raw(e)[self.sliding])
+            return out
+
+        return coeff
+
+
+def _mode_coefficients(s_vals, raw, sliding, ref, A, B, K0, K_hi, Qs) -> _Mode:
+    return _Mode(s_vals, raw, sliding, ref, A, B, K0, K_hi, Qs)
+
+
+def _qdot_parts(i, x, e, xdd, coeffs, A, B, K0, K_hi, Qs):
+    """d/dt (e' Q_i e) = a - c g for coefficient c of term i (the other terms fixed at coeffs)."""
+    K = K0 + coeffs @ K_hi
+    edot0 = xdd - (A @ x + B * (K @ e))
+    Qe = Qs[i] @ e
+    a = 2.0 * Qe @ edot0
+    g = 2.0 * (Qe @ B) * (K_hi[i] @ e)
+    return float(a), float(g)
+
+
+def _after_crossing(i, t, x, entering_positive, side, allowed, raw, ref, A, B, K0, K_hi, Qs):
+    """New side of boundary i after a crossing, or "slide" when both modes push back onto it."""
+    xd, xdd = ref(t)
+    e = xd - x
+    kr = raw(e)
+    pos, neg = side.copy(), side.copy()
+    pos[i], neg[i] = True, False
+    c_pos = (allowed(pos) * kr)
+    c_neg = (allowed(neg) * kr)
+    base = c_pos.copy()
+    base[i] = 0.0
+    a, g = _qdot_parts(i, x, e, xdd, base, A, B, K0, K_hi, Qs)
+    f_pos, f_neg = a - c_pos[i] * g, a - c_neg[i] * g
+    if f_neg > 0 and f_pos < 0:
+        return "slide"
+    if f_pos > 0 and f_neg >= 0:
+        return True
+    if f_neg < 0 and f_pos <= 0:
+        return False
+    return bool(entering_positive)
 
 
 def max_relative_increase(V: np.ndarray) -> float:

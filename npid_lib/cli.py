@@ -19,6 +19,7 @@ import sys
 COMMAND_MODULES = [
     "npid_lib.cli_design",
     "npid_lib.cli_simulate",
+    "npid_lib.cli_reproduce",
 ]
 
 

@@ -1,0 +1,201 @@
+"""Plot helpers for the Section 6 experiments: Figures 4, 5, 6 and 7 of the paper, simulated.
+
+Each helper takes ``fig=None`` or ``ax=None`` (a new pyplot figure when None; pass a
+``matplotlib.figure.Figure`` to draw without pyplot, as ``npid_lib.reproduce`` does), returns
+the artists it made, never calls ``plt.show()`` and applies its style inside
+``matplotlib.rc_context`` so the global ``rcParams`` are left as they were.
+"""
+from __future__ import annotations
+
+import matplotlib as mpl
+import numpy as np
+
+from . import paper
+from .experiments import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S, Figure4Runs, Figure5Sweep
+
+#: rcParams of the experiment figures (applied only inside the helpers).
+STYLE = {"axes.grid": True, "grid.alpha": 0.3, "axes.titlesize": 10.5, "axes.labelsize": 9.5,
+         "legend.fontsize": 8.5, "xtick.labelsize": 8.5, "ytick.labelsize": 8.5}
+#: One colour per m1 value (0, 1, 2, 5).
+M1_COLORS = ("#444444", "#1f77b4", "#2ca02c", "#d62728")
+PID_COLOR, NPID_COLOR = "#7f7f7f", "#d62728"
+
+
+def _new_figure(figsize):
+    import matplotlib.pyplot as plt
+
+    return plt.figure(figsize=figsize)
+
+
+def _new_axes(ax, figsize=(7.0, 4.2)):
+    if ax is None:
+        ax = _new_figure(figsize).add_subplot()
+    return ax
+
+
+def _color(i: int) -> str:
+    return M1_COLORS[i % len(M1_COLORS)]
+
+
+def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0)) -> dict:
+    """Figure 4: motion, error, control and k1(t) for PID and NPID tracking a sinusoid.
+
+    Parameters
+    ----------
+    runs : Figure4Runs
+        From :func:`npid_lib.experiments.figure4_runs`.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (cleared of nothing; four axes are added). A new one when None.
+    t_range : (float, float)
+        Time window shown [s].
+
+    Returns
+    -------
+    dict
+        ``axes`` (the four Axes) and ``lines`` (every Line2D drawn).
+    """
+    with mpl.rc_context(STYLE):
+        if fig is None:
+            fig = _new_figure((8.0, 8.2))
+        axes = fig.subplots(4, 1, sharex=True)
+        pid, npid = runs.pid, runs.npid
+        sel = (pid.t >= t_range[0]) & (pid.t <= t_range[1])
+        t = pid.t[sel]
+        lines = []
+        lines += axes[0].plot(t, pid.y_d[sel], color="black", lw=1.0, ls="--", label="reference $y_d$")
+        lines += axes[0].plot(t, pid.y[sel], color=PID_COLOR, lw=1.1, label="PID ($m_1$ = 0)")
+        lines += axes[0].plot(t, npid.y[sel], color=NPID_COLOR, lw=1.1, label=f"NPID ($m_1$ = {npid.controller.m1:g})")
+        axes[0].set_ylabel("motion $y$ [rad]")
+        axes[0].legend(loc="upper right", ncol=3)
+        for r, c, name in ((pid, PID_COLOR, "PID"), (npid, NPID_COLOR, "NPID")):
+            lines += axes[1].plot(t, 1e3 * r.e[sel], color=c, lw=0.9, label=name)
+            lines += axes[2].plot(t, r.u[sel], color=c, lw=0.7, label=name)
+        axes[1].set_ylabel("error $e$ [mrad]")
+        axes[1].axhline(0.0, color="0.5", lw=0.6)
+        axes[1].legend(loc="upper right", ncol=2)
+        axes[2].set_ylabel("control $u$ [V]")
+        axes[2].legend(loc="upper right", ncol=2)
+        lines += axes[3].plot(t, npid.k1[sel], color=NPID_COLOR, lw=0.8, label="NPID $k_1(t)$, Eqn (35)")
+        axes[3].axhline(npid.controller.m1, color="0.4", lw=0.8, ls=":", label=f"$m_1$ = {npid.controller.m1:g}")
+        axes[3].set_ylim(-0.2, npid.controller.m1 * 1.15 + 0.1)
+        axes[3].set_ylabel("$k_1$ [1]")
+        axes[3].set_xlabel("time $t$ [s]")
+        axes[3].legend(loc="upper right", ncol=2)
+        noise = "with" if runs.settings.get("noise") else "without"
+        axes[0].set_title(f"Paper Figure 4 (simulated): PID vs NPID tracking {runs.amplitude:g} sin({runs.freq:g} t) rad, "
+                          f"{noise} sensor noise")
+        fig.align_ylabels(axes)
+        fig.tight_layout()
+    return {"axes": list(axes), "lines": lines}
+
+
+def _per_m1(ax, sweep: Figure5Sweep, values, marker="o") -> list:
+    lines = []
+    for i, m in enumerate(sweep.m1):
+        name = "PID ($m_1$ = 0)" if m == 0 else f"NPID $m_1$ = {m:g}"
+        lines += ax.plot(sweep.frequency_rad_s, values[i], marker=marker, ms=3.5, lw=1.2, color=_color(i), label=name)
+    ax.set_xlabel("reference frequency [rad/s]")
+    ax.set_xlim(sweep.frequency_rad_s.min() - 0.3, sweep.frequency_rad_s.max() + 0.3)
+    return lines
+
+
+def figure5(sweep: Figure5Sweep, fig=None) -> dict:
+    """Figure 5: RMS tracking error against frequency (log scale) and its reduction in dB.
+
+    The lower panel draws each m1's reduction 20 log10(e_PID / e_NPID) beside the dashed
+    "proportional to the increase in k_p" level 20 log10(1 + m1), and the paper's 15 dB.
+
+    Returns
+    -------
+    dict
+        ``axes`` (two Axes) and ``lines``.
+    """
+    with mpl.rc_context(STYLE):
+        if fig is None:
+            fig = _new_figure((8.4, 6.6))
+        ax, axd = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+        lines = _per_m1(ax, sweep, 1e3 * sweep.rms_error_rad)
+        ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(mpl.ticker.ScalarFormatter())
+        ax.yaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+        ax.set_yticks([5, 10, 20, 50])
+        ax.set_xlabel("")
+        ax.set_ylabel("RMS tracking error [mrad]")
+        amp = sweep.settings.get("amplitude", 0.2)
+        ax.set_title(f"Paper Figure 5 (simulated): RMS tracking error, amplitude {amp:g} rad")
+        for i in range(1, sweep.m1.size):
+            lines += axd.plot(sweep.frequency_rad_s, sweep.reduction_db[i], marker="o", ms=3.5, lw=1.2, color=_color(i),
+                              label=f"$m_1$ = {sweep.m1[i]:g}")
+            lines.append(axd.axhline(sweep.proportional_db[i], color=_color(i), ls="--", lw=0.8))
+        lines.append(axd.axhline(paper.FIGURE5_MAX_REDUCTION_DB.value, color="black", ls=":", lw=1.0,
+                                 label="paper: up to 15 dB"))
+        axd.axvspan(*MIDDLE_BAND_RAD_S, color="0.85", alpha=0.5, lw=0, label="middle band (our reading)")
+        axd.set_ylabel("error reduction [dB]")
+        axd.set_xlabel("reference frequency [rad/s]")
+        axd.set_ylim(0, 17)
+        axd.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5,
+                   title="dashed: proportional\n20 log10(1 + $m_1$)", title_fontsize=7.5)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        fig.tight_layout()
+    return {"axes": [ax, axd], "lines": lines}
+
+
+def figure6(sweep: Figure5Sweep, ax=None) -> list:
+    """Figure 6: RMS command [V] against frequency for each m1; shades the grouped range (<= 10 rad/s)."""
+    with mpl.rc_context(STYLE):
+        ax = _new_axes(ax)
+        lines = _per_m1(ax, sweep, sweep.rms_command_V)
+        lines.append(ax.axvspan(sweep.frequency_rad_s.min(), GROUPED_UP_TO_RAD_S, color="0.9", lw=0,
+                                label=f"paper: tightly grouped up to {GROUPED_UP_TO_RAD_S:g} rad/s"))
+        ax.set_ylabel("RMS command [V]")
+        ax.set_title("Paper Figure 6 (simulated): RMS command")
+        ax.legend(loc="upper left")
+    return lines
+
+
+def figure7(sweep: Figure5Sweep, ax=None) -> list:
+    """Figure 7: peak command [V] against frequency for each m1, with the 10 V saturation."""
+    with mpl.rc_context(STYLE):
+        ax = _new_axes(ax)
+        lines = _per_m1(ax, sweep, sweep.max_command_V)
+        lines.append(ax.axhline(paper.U_SATURATION_V.value, color="black", ls="--", lw=1.0,
+                                label=f"hardware saturation {paper.U_SATURATION_V.value:g} V"))
+        ax.set_ylim(0, paper.U_SATURATION_V.value * 1.08)
+        ax.set_ylabel("maximum command [V]")
+        ax.set_title("Paper Figure 7 (simulated): maximum command")
+        ax.legend(loc="upper left")
+    return lines
+
+
+def residual_map(rmap, ax=None) -> list:
+    """Table 2's residual against the swept reference setting, friction on (solid) and off (dotted)."""
+    with mpl.rc_context(STYLE):
+        ax = _new_axes(ax, (7.0, 3.8))
+        lines = []
+        for i, m in enumerate(rmap.m1):
+            lines += ax.plot(rmap.values, 1e3 * rmap.residual_rad[i], marker="o", ms=3.5, color=_color(i),
+                             label=f"$m_1$ = {m:g}, friction")
+            lines += ax.plot(rmap.values, 1e3 * rmap.residual_no_friction_rad[i], ls=":", color=_color(i),
+                             label=f"$m_1$ = {m:g}, no friction")
+        ax.set_xlabel(f"reference {rmap.parameter} [{rmap.unit}]")
+        ax.set_ylabel("motion-error residual [mrad]")
+        ax.set_title(f"Table 2 residual against the reference {rmap.parameter}")
+        ax.legend(ncol=2, fontsize=7.5)
+    return lines
+
+
+def table2_bars(result, ax=None) -> list:
+    """Table 2 as bars: the paper's residuals beside ours with and without friction [mrad]."""
+    with mpl.rc_context(STYLE):
+        ax = _new_axes(ax, (7.0, 3.8))
+        x = np.arange(result.m1.size)
+        w = 0.27
+        bars = [ax.bar(x - w, 1e3 * result.paper_residual_rad, w, color="0.55", label="paper (measured)"),
+                ax.bar(x, 1e3 * result.residual_rad, w, color=NPID_COLOR, label="simulated, friction"),
+                ax.bar(x + w, 1e3 * result.residual_no_friction_rad, w, color="#1f77b4", label="simulated, no friction")]
+        ax.set_xticks(x, [f"{m:g}" for m in result.m1])
+        ax.set_xlabel("maximum high-gain coefficient $m_1$")
+        ax.set_ylabel("motion-error residual [mrad]")
+        ax.set_title(f"Paper Table 2 (simulated at {result.amplitude:g} sin({result.freq:g} t) rad)")
+        ax.legend()
+    return bars

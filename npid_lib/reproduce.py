@@ -1,0 +1,333 @@
+"""Regenerate Section 6's results (Figures 4-8, Table 2) from the simulated servo into a folder.
+
+``reproduce(out)`` runs the experiments of :mod:`npid_lib.experiments` and writes, into ``out``:
+
+* figures as PNG and SVG: ``figure4``, ``figure5``, ``figure6``, ``figure7``, ``figure8``
+  (Figure 8 through :func:`npid_lib.plots.plot_sectors`), ``table2`` (bars) and
+  ``table2_frequency`` (the residual against the reference frequency);
+* tables as CSV and JSON: ``figure4`` (summary of the two runs and the chatter sources),
+  ``figure5`` (the Figure 5-7 grid: ``frequency_rad_s``, ``m1``, ``rms_error_rad``,
+  ``rms_command_V``, ``max_command_V`` as lists per m1 of lists per frequency, plus
+  ``reduction_db`` and ``residual_rad``), ``figure5_comparison`` (the paper's statements
+  beside ours), ``table2`` (``m1``, ``residual_rad``, ``paper_residual_rad``,
+  ``residual_no_friction_rad``, plus the reference used), ``table2_frequency``,
+  ``table2_amplitude`` and ``sensitivity``.
+
+Figures are drawn on ``matplotlib.figure.Figure`` objects (Agg canvas, no pyplot), so the
+command never touches the interactive backend. SVG files are reproducible: a fixed
+``svg.hashsalt`` and no date in the metadata. Progress goes to stderr: redrawn in place with
+``\\r`` on a terminal, one line per step otherwise.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Callable, TextIO
+
+import numpy as np
+
+from . import experiments as ex
+
+#: Salt for SVG element ids, so that SVG files do not change between runs.
+SVG_HASHSALT = "npid-notebooks"
+
+
+class ProgressBar:
+    """A plain-text progress bar on a stream: ``[#####.....] 5/10 figure5``.
+
+    On a terminal (``stream.isatty()``) the line is redrawn in place with ``\\r`` and ended with a
+    newline by :meth:`close`; on anything else each step is printed on its own line.
+
+    Parameters
+    ----------
+    total : int
+        Number of steps, >= 1.
+    stream : text stream, optional
+        Where to write (default ``sys.stderr``).
+    width : int
+        Characters inside the brackets.
+    """
+
+    def __init__(self, total: int, stream: TextIO | None = None, width: int = 20) -> None:
+        if isinstance(total, bool) or not isinstance(total, int) or total < 1:
+            raise ValueError(f"total: expected an integer >= 1, got {total!r}")
+        self.total, self.done, self.width = total, 0, int(width)
+        self.stream = sys.stderr if stream is None else stream
+        isatty = getattr(self.stream, "isatty", None)
+        self.tty = bool(isatty and isatty())
+        self._last_len = 0
+
+    def render(self, label: str) -> str:
+        """The bar text after :attr:`done` steps with ``label``."""
+        filled = int(round(self.width * self.done / self.total))
+        return f"[{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} {label}"
+
+    def step(self, label: str) -> None:
+        """Count one step done and show it."""
+        self.done = min(self.done + 1, self.total)
+        text = self.render(label)
+        if self.tty:
+            pad = " " * max(0, self._last_len - len(text))
+            self.stream.write("\r" + text + pad)
+            self._last_len = len(text)
+        else:
+            self.stream.write(text + "\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        """End the in-place line on a terminal."""
+        if self.tty and self._last_len:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+# ===================================================================== writers
+def check_out_dir(out) -> Path:
+    """Create ``out`` (and parents) if needed and check it is a writable folder.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--out`` when ``out`` is a file, cannot be created, or is not writable.
+    """
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"--out: expected a folder, got the existing file {str(path)!r}")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot create folder {str(path)!r} ({exc.strerror or exc})") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ValueError(f"--out: folder {str(path)!r} is not writable")
+    probe = path / ".npid-write-test"
+    try:
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise ValueError(f"--out: folder {str(path)!r} is not writable ({exc.strerror or exc})") from None
+    return path
+
+
+def _plain(value):
+    """JSON-ready copy: numpy arrays and scalars as lists and floats."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, (np.floating, float)):
+        return None if not np.isfinite(value) else float(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    return value
+
+
+def write_json(path: Path, data: dict) -> Path:
+    """Write ``data`` as indented JSON (numpy converted; NaN as null)."""
+    path.write_text(json.dumps(_plain(data), indent=2) + "\n")
+    return path
+
+
+def write_csv(path: Path, header: list[str], rows: list[list]) -> Path:
+    """Write one header line and the rows (floats with 6 significant figures)."""
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([f"{v:.6g}" if isinstance(v, (float, np.floating)) else v for v in row])
+    return path
+
+
+def save_figure(fig, stem: Path) -> list[Path]:
+    """Save a Figure as ``stem.png`` and a reproducible ``stem.svg``."""
+    import matplotlib as mpl
+
+    png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
+    fig.savefig(png, format="png", dpi=100, bbox_inches="tight", metadata={"Software": None})
+    with mpl.rc_context({"svg.hashsalt": SVG_HASHSALT}):
+        fig.savefig(svg, format="svg", bbox_inches="tight", metadata={"Date": None, "Creator": None})
+    return [png, svg]
+
+
+def _figure(figsize):
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize)
+
+
+# ===================================================================== the steps
+def _figure4_step(out: Path, store: dict) -> list[Path]:
+    from . import plots_experiments as pe
+
+    runs = ex.figure4_runs()
+    fig = _figure((8.0, 8.2))
+    pe.figure4(runs, fig=fig)
+    files = save_figure(fig, out / "figure4")
+    keys = list(runs.summary["pid"])
+    summary = {"frequency_rad_s": runs.freq, "amplitude_rad": runs.amplitude, "m1": runs.settings["m1"],
+               "noise": runs.settings["noise"], "window_start_s": runs.window_start_s,
+               "pid": runs.summary["pid"], "npid": runs.summary["npid"],
+               "chatter_sources_V": {k: {"pid": v[0], "npid": v[1]} for k, v in runs.chatter_sources.items()}}
+    files.append(write_json(out / "figure4.json", summary))
+    rows = [[k, runs.summary["pid"][k], runs.summary["npid"][k]] for k in keys]
+    rows += [[f"chatter_V ({k})", v[0], v[1]] for k, v in runs.chatter_sources.items()]
+    files.append(write_csv(out / "figure4.csv", ["quantity", "pid", "npid"], rows))
+    return files
+
+
+def _figure5_step(out: Path, store: dict) -> list[Path]:
+    sweep = ex.figure5_sweep()
+    store["sweep"] = sweep
+    data = {"frequency_rad_s": sweep.frequency_rad_s, "m1": sweep.m1, "rms_error_rad": sweep.rms_error_rad,
+            "rms_command_V": sweep.rms_command_V, "max_command_V": sweep.max_command_V,
+            "reduction_db": sweep.reduction_db, "residual_rad": sweep.residual_rad,
+            "amplitude_rad": ex.AMPLITUDE_RAD}
+    files = [write_json(out / "figure5.json", data)]
+    rows = [[float(m), float(w), sweep.rms_error_rad[i, j], sweep.rms_command_V[i, j], sweep.max_command_V[i, j],
+             sweep.reduction_db[i, j], sweep.residual_rad[i, j]]
+            for i, m in enumerate(sweep.m1) for j, w in enumerate(sweep.frequency_rad_s)]
+    files.append(write_csv(out / "figure5.csv", ["m1", "frequency_rad_s", "rms_error_rad", "rms_command_V",
+                                                 "max_command_V", "reduction_db", "residual_rad"], rows))
+    comp = ex.figure5_comparison(sweep)
+    files.append(write_json(out / "figure5_comparison.json", {"rows": comp}))
+    files.append(write_csv(out / "figure5_comparison.csv", ["statement", "paper", "ours", "source"],
+                           [[r["statement"], r["paper"], r["ours"], r["source"]] for r in comp]))
+    return files
+
+
+def _plot_sweep_step(number: int) -> Callable:
+    def step(out: Path, store: dict) -> list[Path]:
+        from . import plots_experiments as pe
+
+        sweep = store["sweep"] if "sweep" in store else ex.figure5_sweep()
+        if number == 5:
+            fig = _figure((8.4, 6.6))
+            pe.figure5(sweep, fig=fig)
+        else:
+            fig = _figure((7.0, 4.2))
+            ax = fig.add_subplot()
+            (pe.figure6 if number == 6 else pe.figure7)(sweep, ax=ax)
+            fig.tight_layout()
+        return save_figure(fig, out / f"figure{number}")
+    step.__name__ = f"figure{number}"
+    return step
+
+
+def _figure8_step(out: Path, store: dict) -> list[Path]:
+    from . import plots
+    from .srv02b import paper_design
+
+    fig = _figure((7.6, 4.6))
+    ax = fig.add_subplot()
+    plots.plot_sectors(paper_design(), ax=ax)
+    ax.set_title("Paper Figure 8: sectors of high gain, slice $\\int e$ = 0")
+    fig.tight_layout()
+    return save_figure(fig, out / "figure8")
+
+
+def _table2_step(out: Path, store: dict) -> list[Path]:
+    from . import plots_experiments as pe
+
+    t2 = ex.table2()
+    data = {"m1": t2.m1, "residual_rad": t2.residual_rad, "paper_residual_rad": t2.paper_residual_rad,
+            "residual_no_friction_rad": t2.residual_no_friction_rad, "rms_error_rad": t2.rms_error_rad,
+            "frequency_rad_s": t2.freq, "amplitude_rad": t2.amplitude}
+    files = [write_json(out / "table2.json", data)]
+    files.append(write_csv(out / "table2.csv", ["m1", "residual_rad", "paper_residual_rad", "residual_no_friction_rad",
+                                                "ratio_to_pid", "paper_ratio_to_pid"],
+                           [[t2.m1[i], t2.residual_rad[i], t2.paper_residual_rad[i], t2.residual_no_friction_rad[i],
+                             t2.ratio_to_pid[i], t2.paper_ratio_to_pid[i]] for i in range(t2.m1.size)]))
+    fig = _figure((7.0, 3.8))
+    pe.table2_bars(t2, ax=fig.add_subplot())
+    fig.tight_layout()
+    return files + save_figure(fig, out / "table2")
+
+
+def _residual_maps_step(out: Path, store: dict) -> list[Path]:
+    from . import plots_experiments as pe
+
+    files = []
+    for name, rmap in (("table2_frequency", ex.table2_frequency_dependence()),
+                       ("table2_amplitude", ex.table2_amplitude_dependence())):
+        key = f"{rmap.parameter}_{rmap.unit.replace('/', '_')}"
+        files.append(write_json(out / f"{name}.json", {key: rmap.values, "m1": rmap.m1, "residual_rad": rmap.residual_rad,
+                                                       "residual_no_friction_rad": rmap.residual_no_friction_rad}))
+        rows = [[float(m), float(v), rmap.residual_rad[i, j], rmap.residual_no_friction_rad[i, j]]
+                for i, m in enumerate(rmap.m1) for j, v in enumerate(rmap.values)]
+        files.append(write_csv(out / f"{name}.csv", ["m1", key, "residual_rad", "residual_no_friction_rad"], rows))
+        if rmap.parameter == "frequency":
+            fig = _figure((7.0, 3.8))
+            pe.residual_map(rmap, ax=fig.add_subplot())
+            fig.tight_layout()
+            files += save_figure(fig, out / name)
+    return files
+
+
+def _sensitivity_step(out: Path, store: dict) -> list[Path]:
+    sens = ex.all_sensitivities()
+    data = {}
+    rows = []
+    for name, s in sens.items():
+        data[name] = {"unit": s.unit, "values": s.values, "default": s.default, "m1": s.m1,
+                      "residual_rad": s.residual_rad, "middle_band_reduction_db": s.middle_band_reduction_db,
+                      "max_reduction_db": s.max_reduction_db, "command_spread": s.command_spread,
+                      "low_freq_peak_ratio": s.low_freq_peak_ratio, "max_command_V": s.max_command_V}
+        for i, v in enumerate(s.values):
+            rows.append([name, float(v), s.unit] + [float(r) for r in s.residual_rad[i]]
+                        + [float(s.middle_band_reduction_db[i, -1]), float(s.max_reduction_db[i]),
+                           float(s.command_spread[i]), float(s.low_freq_peak_ratio[i]), float(s.max_command_V[i])])
+    m1 = next(iter(sens.values())).m1
+    header = (["parameter", "value", "unit"] + [f"residual_rad_m1_{m:g}" for m in m1]
+              + [f"middle_band_reduction_db_m1_{m1[-1]:g}", "max_reduction_db", "command_spread",
+                 "low_freq_peak_ratio", "max_command_V"])
+    return [write_json(out / "sensitivity.json", data), write_csv(out / "sensitivity.csv", header, rows)]
+
+
+#: (label, function) of every step, in order.
+STEPS = (
+    ("figure4", _figure4_step),
+    ("figure5 sweep", _figure5_step),
+    ("figure5", _plot_sweep_step(5)),
+    ("figure6", _plot_sweep_step(6)),
+    ("figure7", _plot_sweep_step(7)),
+    ("figure8", _figure8_step),
+    ("table2", _table2_step),
+    ("table2 vs reference", _residual_maps_step),
+    ("sensitivity", _sensitivity_step),
+)
+
+
+def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[Path]:
+    """Run every Section 6 experiment and write its figures and tables into ``out``.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder (created if missing).
+    progress : bool
+        Show a progress bar on ``stream``.
+    stream : text stream, optional
+        Where the progress goes (default ``sys.stderr``).
+
+    Returns
+    -------
+    list of Path
+        Every file written.
+    """
+    path = check_out_dir(out)
+    bar = ProgressBar(len(STEPS), stream) if progress else None
+    store: dict = {}
+    files: list[Path] = []
+    try:
+        for label, fn in STEPS:
+            files += fn(path, store)
+            if bar:
+                bar.step(label)
+    finally:
+        if bar:
+            bar.close()
+    return files

@@ -4,6 +4,7 @@ Prints the steady-state metrics of the run (the window after --settle seconds, t
 whole reference periods): rms_error_rad, rms_command_V, max_command_V, residual_rad (RMS
 error left after removing the least-squares sinusoid at the reference frequency and a
 constant, as in Table 2) and high_gain_fraction. m1 = 0 is the linear PID of Section 6.
+Sensor noise is off unless --noise or --seed N is given.
 """
 from __future__ import annotations
 
@@ -34,8 +35,9 @@ def add_parser(sub) -> None:
     p.add_argument("--delay", type=int, default=0, metavar="N", help="computation delay [samples] (default 0)")
     p.add_argument("--no-friction", action="store_true", help="frictionless servo")
     p.add_argument("--no-quantization", action="store_true", help="ideal (unquantized) sensors")
-    p.add_argument("--noise", action="store_true", help="add seeded Gaussian sensor noise (1 ADC level std)")
-    p.add_argument("--seed", type=int, default=0, metavar="N", help="noise seed (default 0)")
+    p.add_argument("--noise", action="store_true", help="add seeded Gaussian sensor noise (std 1 ADC level; seed 0)")
+    p.add_argument("--seed", type=int, default=None, metavar="N",
+                   help="add the sensor noise with this seed (implies --noise)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -57,7 +59,7 @@ def _validate(args: argparse.Namespace) -> None:
     flag("settle", _checks.nonnegative, args.settle)
     if args.delay < 0:
         raise ValueError(f"--delay: expected an integer >= 0, got {args.delay}")
-    if args.seed < 0:
+    if args.seed is not None and args.seed < 0:
         raise ValueError(f"--seed: expected an integer >= 0, got {args.seed}")
     ratio = args.duration / args.ts
     if round(ratio) < 2 or abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
@@ -73,7 +75,8 @@ def run(args: argparse.Namespace) -> int:
     _validate(args)
     result = simulate(
         freq=args.freq, amplitude=args.amplitude, duration=args.duration, m1=args.m1, q0=args.q0, ts=args.ts,
-        friction=not args.no_friction, quantization=not args.no_quantization, noise=args.noise, seed=args.seed,
+        friction=not args.no_friction, quantization=not args.no_quantization, noise=args.noise or args.seed is not None,
+        seed=0 if args.seed is None else args.seed,
         delay_samples=args.delay,
     )
     metrics = steady_state_metrics(result, settle=args.settle)

@@ -25,12 +25,21 @@ def test_json_output_is_the_library_metrics():
 
 
 def test_text_output_and_switches():
-    p = _run("--freq", "2", "--duration", "5", "--ts", "0.002", "--no-friction", "--no-quantization", "--seed", "1")
+    p = _run("--freq", "2", "--duration", "5", "--ts", "0.002", "--no-friction", "--no-quantization")
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
     assert [ln.split()[0] for ln in lines] == list(METRIC_KEYS)
     want = steady_state_metrics(simulate(freq=2.0, duration=5.0, ts=0.002, friction=False, quantization=False))
     assert float(lines[0].split()[1]) == pytest.approx(want["rms_error_rad"], rel=1e-5)
+
+
+def test_seed_adds_seeded_noise():
+    p = _run("--freq", "2", "--m1", "1", "--duration", "5", "--seed", "7", "--json")
+    assert p.returncode == 0, p.stderr
+    want = steady_state_metrics(simulate(freq=2.0, m1=1.0, duration=5.0, noise=True, seed=7))
+    assert json.loads(p.stdout) == pytest.approx(want, rel=1e-12)
+    quiet = steady_state_metrics(simulate(freq=2.0, m1=1.0, duration=5.0))
+    assert json.loads(p.stdout)["rms_command_V"] != pytest.approx(quiet["rms_command_V"], rel=1e-6)
 
 
 @pytest.mark.parametrize("args, flag", [

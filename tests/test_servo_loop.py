@@ -70,9 +70,9 @@ def test_steady_state_error_matches_continuous_sensitivity():
         a, b = np.linalg.lstsq(basis, e, rcond=None)[0]
         gain = math.hypot(a, b) / 0.2
         expect = abs(complex(S(1j * w)))
-        # 1 kHz sampling: a half-sample hold delay and the rectangle integrator shift |S| by
-        # well under 1 % at these frequencies
-        assert gain == pytest.approx(expect, rel=0.01)
+        # 1 kHz sampling: the half-sample hold delay and the rectangle integrator shift |S| by
+        # 0.02 % (1 rad/s) to 0.1 % (3 rad/s); the stated tolerance is 0.5 %
+        assert gain == pytest.approx(expect, rel=0.005)
 
 
 # ----------------------------------------------------------------- friction reference
@@ -245,3 +245,13 @@ def test_figure5_trends_with_the_default_servo():
     # without friction the low-frequency residual is an order of magnitude smaller: it is friction's
     nf = simulate_batch(m1=[0.0], freq=[1.0, 2.0], friction=False)
     assert np.all(nf.residual_rad[0, 0] < 0.2 * res[0, :2])
+
+
+def test_lugre_servo_in_the_loop_gives_the_same_picture():
+    lugre = ServoParams(friction_model="lugre")
+    pid = steady_state_metrics(simulate(freq=2.0, m1=0.0, servo=lugre))
+    npid = steady_state_metrics(simulate(freq=2.0, m1=5.0, servo=lugre))
+    coulomb = steady_state_metrics(simulate(freq=2.0, m1=0.0))
+    assert npid["rms_error_rad"] < 0.7 * pid["rms_error_rad"]
+    assert npid["residual_rad"] < 0.7 * pid["residual_rad"]
+    assert pid["rms_error_rad"] == pytest.approx(coulomb["rms_error_rad"], rel=0.15)

@@ -21,8 +21,9 @@ ways to compute it are given here:
 * :func:`fraction_monte_carlo` - uniformly distributed unit vectors (normalised Gaussian
   samples) with a fixed seed; the result carries its binomial standard error
   sqrt(p (1 - p) / N).
-* :func:`fraction_quadrature` - a deterministic midpoint rule in spherical coordinates
-  (z = cos(theta), phi), which is equal-area, for n = 3 (and in the angle for n = 2).
+* :func:`fraction_quadrature` - a deterministic quadrature in spherical coordinates for
+  n = 3: each ring z = cos(theta) is done exactly in phi (the form is a trigonometric
+  polynomial there), the rings by the midpoint rule in theta; n = 2 is exact.
 * :func:`fraction_exact` - for u = P B and v = K_k' the two signs agree on a share
   1 - angle(u, v) / pi of the unit sphere, in any dimension (the classical identity used
   in hyperplane rounding: a random hyperplane separates u and v with probability
@@ -364,28 +365,58 @@ def fraction_monte_carlo(
     )
 
 
+def _ring_fraction(a0: float, a1: float, b1: float, a2: float, b2: float) -> float:
+    """Share of phi in [0, 2 pi) where a0 + a1 cos phi + b1 sin phi + a2 cos 2phi + b2 sin 2phi >= 0.
+
+    The crossings are the unit-circle roots w = exp(i phi) of the degree-4 polynomial
+    w^2 f(phi); the sign is tested between consecutive crossings.
+    """
+    coeffs = np.array([(a2 - 1j * b2) / 2, (a1 - 1j * b1) / 2, a0, (a1 + 1j * b1) / 2, (a2 + 1j * b2) / 2])
+    scale = np.abs(coeffs).max()
+    if scale == 0:
+        return 1.0  # the form vanishes on the whole ring: x' Q x >= 0 holds
+    nz = np.flatnonzero(np.abs(coeffs) > 1e-14 * scale)
+    roots = np.roots(coeffs[nz[0]:nz[-1] + 1]) if nz[-1] > nz[0] else np.array([])
+    on_circle = roots[np.abs(np.abs(roots) - 1) < 1e-6]
+    angles = np.sort(np.mod(np.angle(on_circle), 2 * np.pi))
+
+    def f(phi):
+        return a0 + a1 * np.cos(phi) + b1 * np.sin(phi) + a2 * np.cos(2 * phi) + b2 * np.sin(2 * phi)
+
+    if angles.size == 0:
+        return 1.0 if f(0.0) >= 0 else 0.0
+    edges = np.append(angles, angles[0] + 2 * np.pi)
+    widths = np.diff(edges)
+    mids = edges[:-1] + widths / 2
+    return float(widths[f(mids) >= 0].sum() / (2 * np.pi))
+
+
 def fraction_quadrature(
     design: NPIDDesign,
     k: int = 0,
-    n_z: int = 1200,
-    n_phi: int = 2400,
+    n_z: int = 2000,
     scale=None,
     indices: Sequence[int] | None = None,
 ) -> FractionEstimate:
-    """Share of directions with x' Q_k x >= 0 by a deterministic midpoint rule on the sphere.
+    """Share of directions with x' Q_k x >= 0 by a deterministic quadrature in spherical coordinates.
 
-    For three coordinates the unit sphere is parametrised by z = cos(theta) in [-1, 1] and
-    phi in [0, 2 pi); the area element is dz dphi (Archimedes), so the midpoint rule on an
-    n_z x n_phi grid is equal-area. For two coordinates the circle's angle is used (n_phi
-    nodes). The error comes from the cells the boundary cuts and shrinks with the grid.
+    For three coordinates x = (sin(theta) cos(phi), sin(theta) sin(phi), cos(theta)). On each
+    ring of constant z = cos(theta), x' Q x is a trigonometric polynomial of degree 2 in phi,
+    so the share of the ring where it is >= 0 is found exactly from its (at most four)
+    crossings, the unit-circle roots of a quartic. The rings are integrated over theta by the
+    midpoint rule with area weights sin(theta), normalised by their sum; uniform steps in theta
+    resolve the poles, where the ring's share can change within a very small cap (for the
+    paper's design it drops to 1/2 within |theta| < 0.01 of the int e axis). For two
+    coordinates the single circle is done exactly. This uses only the matrix Q_k, not the
+    rank-two structure that :func:`fraction_exact` relies on.
 
     Parameters
     ----------
     design : NPIDDesign
     k : int
         High-gain term index.
-    n_z, n_phi : int
-        Grid nodes in z = cos(theta) and in phi.
+    n_z : int
+        Number of rings (midpoint nodes in theta).
     scale : (n,) array_like, optional
         State units, as in :func:`fraction_monte_carlo`.
     indices : sequence of int, optional
@@ -395,35 +426,32 @@ def fraction_quadrature(
     -------
     FractionEstimate
     """
-    for name, val in (("n_z", n_z), ("n_phi", n_phi)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 4:
-            raise ValueError(f"{name}: expected an integer >= 4, got {val!r}")
+    if isinstance(n_z, bool) or not isinstance(n_z, (int, np.integer)) or n_z < 4:
+        raise ValueError(f"n_z: expected an integer >= 4, got {n_z!r}")
     q, idx = _scaled_form(design, k, scale, indices)
     m = len(idx)
-    phi = (np.arange(n_phi) + 0.5) * (2 * np.pi / n_phi)
     if m == 2:
-        c, s = np.cos(phi), np.sin(phi)
-        val = q[0, 0] * c * c + 2 * q[0, 1] * c * s + q[1, 1] * s * s
-        return FractionEstimate(
-            float(np.mean(val >= 0)), 0.0, f"midpoint rule on the circle, {n_phi} angles", int(n_phi)
-        )
+        # x = (cos phi, sin phi): q00 cos^2 + 2 q01 cos sin + q11 sin^2
+        frac = _ring_fraction((q[0, 0] + q[1, 1]) / 2, 0.0, 0.0, (q[0, 0] - q[1, 1]) / 2, q[0, 1])
+        return FractionEstimate(frac, 0.0, "exact crossings on the unit circle", 1)
     if m != 3:
         raise ValueError(f"indices: the quadrature covers 2 or 3 coordinates, got {m}; use Monte Carlo")
-    z = -1 + (np.arange(n_z) + 0.5) * (2.0 / n_z)
-    r = np.sqrt(1 - z * z)
-    c, s = np.cos(phi), np.sin(phi)
-    count = 0
-    for start in range(0, n_z, 200):  # chunks keep memory small
-        zz = z[start:start + 200, None]
-        x0, x1, x2 = r[start:start + 200, None] * c, r[start:start + 200, None] * s, zz
-        val = (
-            q[0, 0] * x0 * x0 + q[1, 1] * x1 * x1 + q[2, 2] * x2 * x2
-            + 2 * (q[0, 1] * x0 * x1 + q[0, 2] * x0 * x2 + q[1, 2] * x1 * x2)
+    theta = (np.arange(n_z) + 0.5) * (np.pi / n_z)
+    weights = np.sin(theta)
+    total = 0.0
+    for th, w in zip(theta, weights):
+        st, ct = np.sin(th), np.cos(th)
+        s2, c2, sc = st * st, ct * ct, st * ct
+        total += w * _ring_fraction(
+            s2 * (q[0, 0] + q[1, 1]) / 2 + q[2, 2] * c2,
+            2 * q[0, 2] * sc,
+            2 * q[1, 2] * sc,
+            s2 * (q[0, 0] - q[1, 1]) / 2,
+            s2 * q[0, 1],
         )
-        count += int(np.count_nonzero(val >= 0))
     return FractionEstimate(
-        count / (n_z * n_phi), 0.0,
-        f"midpoint rule in (cos theta, phi), {n_z} x {n_phi} equal-area cells", int(n_z * n_phi),
+        total / weights.sum(), 0.0,
+        f"rings exact in phi, midpoint rule in theta over {n_z} rings (weights sin theta)", int(n_z),
     )
 
 

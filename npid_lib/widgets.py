@@ -18,6 +18,7 @@ import html
 import itertools
 import math
 import time
+import warnings
 from typing import Mapping, Sequence
 
 import ipywidgets as widgets
@@ -74,7 +75,11 @@ def ipympl_figure(figsize: Sequence[float] = (7.6, 4.6), dpi: float = 100.0):
     with plots.style_context():
         fig = Figure(figsize=tuple(figsize), dpi=dpi)
     canvas = nbagg.Canvas(fig)
-    nbagg.FigureManager(canvas, next(_FIGURE_NUMBERS))
+    with warnings.catch_warnings():
+        # ipympl 0.10's Toolbar passes the canvas on to traitlets, which warns; harmless
+        warnings.filterwarnings("ignore", message=r"Passing unrecognized arguments to super\(Toolbar\)",
+                                category=DeprecationWarning)
+        nbagg.FigureManager(canvas, next(_FIGURE_NUMBERS))
     canvas.header_visible = False
     canvas.footer_visible = False
     canvas.resizable = False

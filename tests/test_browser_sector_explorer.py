@@ -1,0 +1,118 @@
+"""notebooks/13-sector-explorer.ipynb in real JupyterLab + headless Chromium.
+
+Runs every cell, checks that no cell shows an error, moves the int e slider with real
+keyboard and mouse events, and checks that the ipympl figure repaints and the readout
+follows. The slider-to-repaint time is measured and reported (record_property, stdout and
+a file in the temporary folder); the target is <= 200 ms, but wall-clock time is not asserted.
+"""
+from __future__ import annotations
+
+import io
+import re
+
+from browser_harness import browser, jupyterlab, median_ms, open_notebook  # noqa: F401 (fixtures)
+
+NOTEBOOK = "13-sector-explorer.ipynb"
+N_KEY_STEPS = 5
+
+
+def _pixels(png: bytes):
+    import numpy as np
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def _n_changed_pixels(a: bytes, b: bytes) -> int:
+    ia, ib = _pixels(a), _pixels(b)
+    assert ia.shape == ib.shape, f"canvas size changed from {ia.shape} to {ib.shape}"
+    return int((ia != ib).any(axis=-1).sum())
+
+
+def _readout(nb) -> str:
+    return nb.page.locator(".npid-readout").first.inner_text()
+
+
+def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
+    nb = open_notebook(NOTEBOOK)
+    assert nb.errors == [], f"error outputs in {NOTEBOOK}: {nb.errors}"
+    page = nb.page
+
+    canvas = nb.figure_canvas()
+    canvas.scroll_into_view_if_needed()
+    canvas.wait_for(state="visible")
+    page.wait_for_function(
+        "() => { const c = document.querySelector('.jupyter-matplotlib-figure canvas');"
+        " return c && c.width > 100 && c.height > 100; }"
+    )
+    readout0 = _readout(nb)
+    assert "time to arrive (int e = 0): 0.3242 s" in readout0
+    assert "CPB = 0.5658" in readout0 and "holds" in readout0
+    assert "slice int e = 0 rad s" in readout0
+
+    shots = jupyterlab.workdir / "screenshots"
+    shots.mkdir(exist_ok=True)
+    page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-before.png"))
+    before = canvas.screenshot(path=str(shots / "canvas-before.png"))
+
+    # keyboard: focus the int e handle with a real click, then press ArrowRight step by step
+    slider = nb.slider("slice int e")
+    handle = slider.locator(".noUi-handle").first
+    handle.click()
+    times, text_times = [], []
+    for _ in range(N_KEY_STEPS):
+        value_before = slider.locator(".widget-readout").inner_text()
+        times.append(nb.wait_for_canvas_change(lambda: page.keyboard.press("ArrowRight"), text_selector=".npid-readout"))
+        text_times.append(nb.last_text_ms)
+        page.wait_for_function(
+            "(v) => { const r = document.querySelector('.npid-readout');"
+            " return r && !r.innerText.includes('slice int e = ' + v + ' rad s'); }",
+            arg=value_before,
+        )
+    value_keys = float(slider.locator(".widget-readout").inner_text())
+    assert value_keys > 0, "ArrowRight did not move the int e slider"
+    page.wait_for_function(
+        "(v) => document.querySelector('.npid-readout').innerText.includes('slice int e = ' + v + ' rad s')",
+        arg=f"{value_keys:.3g}",
+    )
+
+    # mouse: drag the handle a third of the track to the right
+    box = handle.bounding_box()
+    track = slider.locator(".noUi-target").first.bounding_box()
+    x0, y0 = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    page.mouse.move(x0 + track["width"] / 3, y0, steps=8)
+    drag_ms = nb.wait_for_canvas_change(lambda: page.mouse.up())
+    value_drag = float(slider.locator(".widget-readout").inner_text())
+    assert value_drag > value_keys + 5, f"dragging moved int e only to {value_drag}"
+    page.wait_for_function(
+        "(v) => document.querySelector('.npid-readout').innerText.includes('slice int e = ' + v + ' rad s')",
+        arg=f"{value_drag:.3g}",
+    )
+    page.wait_for_timeout(500)  # let the last repaint land
+    after = canvas.screenshot(path=str(shots / "canvas-after.png"))
+    page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-after.png"))
+    page.screenshot(path=str(shots / "page.png"), full_page=False)
+
+    changed = _n_changed_pixels(before, after)
+    assert changed > 500, f"the figure hardly changed after moving int e ({changed} pixels)"
+    readout1 = _readout(nb)
+    assert readout1 != readout0
+    assert re.search(r"slice int e = [0-9.]+ rad s", readout1)
+
+    median = median_ms(times)
+    record_property("slider_to_redraw_ms_median", round(median, 1))
+    record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
+    record_property("slider_to_readout_ms_all", [round(t, 1) for t in text_times])
+    record_property("drag_release_to_redraw_ms", round(drag_ms, 1))
+    report = (
+        f"sector explorer, slider change to repainted figure: median {median:.0f} ms over "
+        f"{len(times)} key steps ({', '.join(f'{t:.0f}' for t in times)} ms; the readout text had "
+        f"changed after {', '.join(f'{t:.0f}' for t in text_times)} ms); "
+        f"after mouse drag release {drag_ms:.0f} ms (target <= 200 ms); "
+        f"notebook opened and run in {nb.run_s:.1f} s; {changed} canvas pixels changed; "
+        f"screenshots in {shots}"
+    )
+    (jupyterlab.workdir / "browser-timing.txt").write_text(report + "\n")
+    print(report)

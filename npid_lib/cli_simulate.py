@@ -12,7 +12,11 @@ import argparse
 import json
 
 from . import _checks
-from .simulate import DEFAULT_SETTLE_S, METRIC_KEYS, simulate, steady_state_metrics
+
+# Kept here (equal to npid_lib.simulate's, which a test checks) so that building the command
+# line does not import the compiled simulator: other commands start without loading numba.
+METRIC_KEYS = ("rms_error_rad", "rms_command_V", "max_command_V", "residual_rad", "high_gain_fraction")
+DEFAULT_SETTLE_S = 3.0
 
 UNITS = {"rms_error_rad": "rad", "rms_command_V": "V", "max_command_V": "V", "residual_rad": "rad",
          "high_gain_fraction": ""}
@@ -73,6 +77,8 @@ def _validate(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     _validate(args)
+    from .simulate import simulate, steady_state_metrics
+
     result = simulate(
         freq=args.freq, amplitude=args.amplitude, duration=args.duration, m1=args.m1, q0=args.q0, ts=args.ts,
         friction=not args.no_friction, quantization=not args.no_quantization, noise=args.noise or args.seed is not None,

@@ -15,6 +15,13 @@ def _run(*args: str) -> subprocess.CompletedProcess:
                           timeout=120)
 
 
+def test_cli_constants_match_the_library():
+    from npid_lib import cli_simulate, simulate as sim
+
+    assert cli_simulate.METRIC_KEYS == sim.METRIC_KEYS
+    assert cli_simulate.DEFAULT_SETTLE_S == sim.DEFAULT_SETTLE_S
+
+
 def test_json_output_is_the_library_metrics():
     p = _run("--freq", "3", "--amplitude", "0.2", "--m1", "2", "--q0", "0.006", "--duration", "6", "--json")
     assert p.returncode == 0, p.stderr

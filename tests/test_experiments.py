@@ -151,3 +151,11 @@ def test_bad_inputs_name_the_parameter():
         ex.table2(friction=False)
     with pytest.raises(ValueError, match="u"):
         ex.chatter_index([1.0])
+
+
+def test_effective_gain_explains_the_reduction():
+    # The error falls in proportion to the gain it *sees*: 20 log10 of the e^2-weighted mean of
+    # 1 + k1 predicts the simulated middle-band reduction within 1 dB.
+    eg = ex.effective_gain(freq=(6.0,))
+    assert eg.predicted_db[:, 0] == pytest.approx(eg.observed_db[:, 0], abs=1.0)
+    assert np.all(eg.effective_ratio < 1.0 + eg.m1[:, None])

@@ -242,6 +242,24 @@ class NotebookPage:
         """Locator of the drawing canvas of the ``index``-th ipympl figure."""
         return self.page.locator(FIGURE_CANVAS_SELECTOR).nth(index)
 
+    def wait_for_figure(self, canvas_index: int = 0, timeout_ms: float = 30000.0, min_pixels: int = 2000) -> None:
+        """Wait until the ``canvas_index``-th ipympl canvas shows a drawn figure (not blank)."""
+        self.figure_canvas(canvas_index).scroll_into_view_if_needed()
+        self.page.wait_for_function(
+            """([idx, need]) => {
+              const c = document.querySelectorAll('%s')[idx];
+              if (!c || c.width < 50 || c.height < 50) return false;
+              const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+              let n = 0;
+              for (let i = 0; i < d.length; i += 4) {
+                if (d[i + 3] > 0 && (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250)) n++;
+              }
+              return n >= need;
+            }""" % FIGURE_CANVAS_SELECTOR,
+            arg=[canvas_index, min_pixels],
+            timeout=timeout_ms,
+        )
+
     def wait_for_canvas_change(
         self, action, canvas_index: int = 0, timeout_ms: float = 5000.0, text_selector: str | None = None
     ) -> float:

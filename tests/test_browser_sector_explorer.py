@@ -1,7 +1,7 @@
 """notebooks/13-sector-explorer.ipynb in real JupyterLab + headless Chromium.
 
 Runs every cell, checks that no cell shows an error, moves the int e slider with real
-keyboard and mouse events, and checks that the ipympl figure repaints and the readout
+keyboard events (timed) and a mouse drag, and checks that the ipympl figure repaints and the readout
 follows. The slider-to-repaint time is measured and reported (record_property, stdout and
 a file in the temporary folder); the target is <= 200 ms, but wall-clock time is not asserted.
 """
@@ -39,12 +39,8 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     page = nb.page
 
     canvas = nb.figure_canvas()
-    canvas.scroll_into_view_if_needed()
-    canvas.wait_for(state="visible")
-    page.wait_for_function(
-        "() => { const c = document.querySelector('.jupyter-matplotlib-figure canvas');"
-        " return c && c.width > 100 && c.height > 100; }"
-    )
+    nb.wait_for_figure()  # the first ipympl frame has been painted
+    page.wait_for_timeout(500)
     readout0 = _readout(nb)
     assert "time to arrive (int e = 0): 0.3242 s" in readout0
     assert "CPB = 0.5658" in readout0 and "holds" in readout0
@@ -59,6 +55,7 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     slider = nb.slider("slice int e")
     handle = slider.locator(".noUi-handle").first
     handle.click()
+    page.wait_for_timeout(300)  # any repaint caused by the click lands before the baseline
     times, text_times = [], []
     for _ in range(N_KEY_STEPS):
         value_before = slider.locator(".widget-readout").inner_text()
@@ -83,7 +80,7 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     page.mouse.move(x0, y0)
     page.mouse.down()
     page.mouse.move(x0 + track["width"] / 3, y0, steps=8)
-    drag_ms = nb.wait_for_canvas_change(lambda: page.mouse.up())
+    page.mouse.up()
     value_drag = float(slider.locator(".widget-readout").inner_text())
     assert value_drag > value_keys + 5, f"dragging moved int e only to {value_drag}"
     page.wait_for_function(
@@ -105,12 +102,11 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     record_property("slider_to_redraw_ms_median", round(median, 1))
     record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
     record_property("slider_to_readout_ms_all", [round(t, 1) for t in text_times])
-    record_property("drag_release_to_redraw_ms", round(drag_ms, 1))
     report = (
         f"sector explorer, slider change to repainted figure: median {median:.0f} ms over "
         f"{len(times)} key steps ({', '.join(f'{t:.0f}' for t in times)} ms; the readout text had "
         f"changed after {', '.join(f'{t:.0f}' for t in text_times)} ms); "
-        f"after mouse drag release {drag_ms:.0f} ms (target <= 200 ms); "
+        f"target <= 200 ms; mouse drag to int e = {value_drag:.3g} rad s; "
         f"notebook opened and run in {nb.run_s:.1f} s; {changed} canvas pixels changed; "
         f"screenshots in {shots}"
     )

@@ -51,7 +51,7 @@ TABLE2_AMPLITUDE_RAD = AMPLITUDE_RAD
 FIGURE4_FREQ_RAD_S = 1.0
 FIGURE4_AMPLITUDE_RAD = AMPLITUDE_RAD
 #: Figure 4's m1 (stated in Section 6.1).
-FIGURE4_M1 = float(paper.M1_MAX.value)
+FIGURE4_M1 = float(paper.FIGURE4_M1.value)
 #: "Middle frequency range" of Section 6.1 (our reading) [rad/s].
 MIDDLE_BAND_RAD_S = (3.0, 10.0)
 #: Upper end of the tight grouping of RMS commands (Section 6.1) [rad/s].

@@ -76,3 +76,11 @@ CHATTER_REDUCTION = Published(
     0.75, "Section 6.1: Kusik found chatter could be reduced by 75 % (sensor and sample-rate changes)",
     "reported from [16]",
 )
+FIGURE4_M1 = Published(
+    5.0, "Section 6.1: 'The maximum high-gain coefficient of NPID control, m1, is 5.0 for the trial of figure 4'",
+    "exact",
+)
+FIGURE4_SHOWS_CHATTER = Published(
+    True, "Section 6.1: 'The control effort seen in figure 4 shows chatter'; attributed to 'sensor quantization "
+    "and other noise and sampling delay'", "qualitative; the reference of Figure 4 is not stated",
+)

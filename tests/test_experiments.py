@@ -114,6 +114,8 @@ def test_figure4_runs_show_chatter_and_k1():
     assert npid["residual_rad"] < 0.5 * pid["residual_rad"]
     assert runs.npid.k1.max() <= ex.FIGURE4_M1 and runs.npid.k1.min() >= 0.0
     assert np.all(runs.pid.k1 == 0.0)
+    # Section 6.1 (paper.FIGURE4_SHOWS_CHATTER): chatter, from quantization, noise and delay.
+    assert paper.FIGURE4_SHOWS_CHATTER.value and runs.summary["npid"]["chatter_V"] > 0.1
     # Chatter (RMS sample-to-sample command change) grows with every non-ideal ingredient
     # Section 6.1 names, and NPID chatters more than PID under each.
     cs = runs.chatter_sources

@@ -1,8 +1,8 @@
 """``python -m npid_lib reproduce --out DIR``: regenerate Section 6 (Figures 4-8, Table 2) from the simulated servo.
 
 Writes every figure as PNG and SVG and every table as CSV and JSON into DIR (created if
-missing), with a progress bar on stderr. See :mod:`npid_lib.reproduce` for the list of files;
-the notebooks 09-11 draw the same results with the same library code.
+missing), with a progress bar on stderr; the module npid_lib.reproduce lists the files.
+Notebooks 09-11 draw the same results with the same library code.
 """
 from __future__ import annotations
 

@@ -34,6 +34,10 @@ test-lib: $(STAMP)
 test-notebooks: $(STAMP)
 	$(BIN)/python -m pytest $(NBVAL) notebooks
 
+## Only the real-browser tests (JupyterLab + headless Chromium), with their timing printed.
+test-browser: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests/test_browser_*.py -p no:cacheprovider -s
+
 ## Re-execute every notebook in place (fresh kernel, pinned environment) to refresh stored outputs.
 notebooks: $(STAMP)
 	cd notebooks && for nb in [0-9]*.ipynb; do \

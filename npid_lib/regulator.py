@@ -176,6 +176,8 @@ def simulate(
         raise ValueError(f"n_points: expected an integer >= 2, got {n_points!r}")
     rtol = _checks.positive("rtol", rtol)
     atol = _checks.positive("atol", atol)
+    if isinstance(max_switches, bool) or not isinstance(max_switches, (int, np.integer)) or max_switches < 1:
+        raise ValueError(f"max_switches: expected an integer >= 1, got {max_switches!r}")
     if reference is not None and not callable(reference):
         raise ValueError(f"reference: expected a callable t -> (x_d, xdot_d), got {reference!r}")
     if k_fn is not None and not callable(k_fn):
@@ -233,7 +235,7 @@ def simulate(
     t_eval = np.linspace(0.0, t_end, n_points)
     smooth = q0 is not None or rule in ("always", "off")
     switches = 0
-    samples: list[tuple[np.ndarray, np.ndarray, Callable]] = []  # (times, states, s_coeff)
+    samples: list[tuple[np.ndarray, np.ndarray, object]] = []  # (times, states, coefficient rule)
 
     if smooth:
         s_coeff = coeffs_smooth
@@ -248,7 +250,7 @@ def simulate(
         sliding: Optional[int] = None  # index of the term sliding on its boundary (Filippov)
         while t0 < t_end:
             s_vals = allowed(side)
-            s_coeff = _mode_coefficients(s_vals, raw, sliding, lambda t, x: ref(t), A, B, K0, K_hi, Qs)
+            s_coeff = _Mode(s_vals, raw, sliding, lambda t, x: ref(t), A, B, K0, K_hi, Qs)
             events = []
             for i in range(m):
                 if i == sliding:
@@ -285,8 +287,8 @@ def simulate(
                 if kind == "cross":
                     if sliding is not None:
                         raise RuntimeError(
-                            f"max_switches: two high-gain terms on their sector boundaries at t = {t1:.6g} s; "
-                            "use the smooth form (q0 > 0)"
+                            f"two high-gain terms on their sector boundaries at once at t = {t1:.6g} s, "
+                            "which the switched form does not follow; use the smooth form (q0 > 0)"
                         )
                     new = _after_crossing(i, t1, x, not side[i], side, allowed, raw, ref, A, B, K0, K_hi, Qs)
                     if new == "slide":
@@ -346,10 +348,6 @@ class _Mode:
             return out
 
         return coeff
-
-
-def _mode_coefficients(s_vals, raw, sliding, ref, A, B, K0, K_hi, Qs) -> _Mode:
-    return _Mode(s_vals, raw, sliding, ref, A, B, K0, K_hi, Qs)
 
 
 def _qdot_parts(i, x, e, xdd, coeffs, A, B, K0, K_hi, Qs):

@@ -201,3 +201,31 @@ def sinusoid_xi_bar(amplitude: float, omega: float, a0_: float) -> float:
     w = _checks.nonnegative("omega", omega)
     a = _checks.positive("a0", a0_)
     return float(Y * w * np.hypot(w, a))
+
+
+def sinusoid_bounds(design, amplitude: float, omega: float) -> tuple[float, float, float]:
+    """(xi-bar, x-bar of Eqn 27, ultimate bound) for a servo design tracking amplitude sin(omega t).
+
+    Parameters
+    ----------
+    design : NPIDDesign
+        A design on the states [ydot, y, int y] of Eqn (33); a0 is read from A[0, 0] = -a0.
+    amplitude : float
+        Reference amplitude [rad].
+    omega : float
+        Reference frequency [rad/s].
+
+    Returns
+    -------
+    xi_bar : float
+        max ||xi(t)|| [rad/s^2].
+    x_bar : float
+        Eqn (27) radius 2 lambda_max(P) xi_bar / lambda_min(Q_L), outside which Vdot < 0.
+    ultimate : float
+        Radius of the smallest ball containing the smallest V-level set that contains the x-bar ball.
+    """
+    A = getattr(design, "A", None)
+    if A is None or np.shape(A) != (3, 3) or not np.allclose(np.asarray(A)[1:, :], [[1, 0, 0], [0, 1, 0]]):
+        raise ValueError("design: expected an NPIDDesign on the servo states [ydot, y, int y] of Eqn (33)")
+    xi_bar = sinusoid_xi_bar(amplitude, omega, -float(A[0, 0]))
+    return xi_bar, design.bibo_bound(xi_bar), design.ultimate_bound(xi_bar)

@@ -131,3 +131,10 @@ def test_phase_rule_validates():
         phase_rule.simulate_phase_rule(1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0)
     with pytest.raises(ValueError, match="k1"):
         phase_rule.half_cycle_ratio(1.0, -1.0)
+
+
+def test_switch_cap_is_reported(design):
+    with pytest.raises(RuntimeError, match="max_switches"):
+        regulator.simulate(design, X0, 4.0, m1=5.0, max_switches=1)
+    with pytest.raises(ValueError, match="max_switches"):
+        regulator.simulate(design, X0, 4.0, max_switches=0)

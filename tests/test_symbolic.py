@@ -231,3 +231,14 @@ def test_symbol_helpers_validate():
         symbolic.symmetric_matrix("p", 1.5)
     with pytest.raises(ValueError, match="subs"):
         symbolic.to_numpy(sp.Matrix([[sp.Symbol("z")]]))
+
+
+def test_sinusoid_bounds_for_the_paper_design():
+    d = srv02b.paper_design()
+    xi_bar, x_bar, ultimate = ss.sinusoid_bounds(d, 0.2, 1.0)
+    assert xi_bar == pytest.approx(0.2 * np.hypot(1.0, srv02b.A0), rel=1e-12)
+    lam_P = np.linalg.eigvalsh(d.P)
+    assert x_bar == pytest.approx(2 * lam_P.max() * xi_bar, rel=1e-12)  # lambda_min(Q_L = I) = 1
+    assert ultimate == pytest.approx(x_bar * np.sqrt(lam_P.max() / lam_P.min()), rel=1e-12)
+    with pytest.raises(ValueError, match="design"):
+        ss.sinusoid_bounds(NPIDDesign(-np.eye(2), [1, 0], [0, 1], [0, 0], [[0, 1]]), 0.2, 1.0)

@@ -312,3 +312,160 @@ def sector_explorer(
 
         design = paper_design()
     return SectorExplorer(design, tuple(e_range), tuple(edot_range), num, n_samples, seed)
+
+
+# ============================================================================ live sweep (notebook 12)
+from dataclasses import fields as _fields  # noqa: E402
+
+from . import live_sweep as live_sweep_maths  # noqa: E402
+
+def _number_box(description: str, value: float, tooltip: str):
+    """A float text box styled like the dashboards' sliders (changes apply on Enter or leaving the box)."""
+    return widgets.FloatText(value=value, description=description, tooltip=tooltip, continuous_update=False,
+                             style={"description_width": "150px"}, layout=widgets.Layout(width="260px"))
+
+
+def _checkbox(description: str, value: bool, tooltip: str):
+    return widgets.Checkbox(value=value, description=description, tooltip=tooltip, indent=False,
+                            layout=widgets.Layout(width="190px"))
+
+
+class LiveSweepDashboard(Dashboard):
+    """The live sweep: one NPID setting against its PID baseline, and the RMS error against m1.
+
+    Built by :func:`live_sweep`. Controls: m1 (0 to 10), q0 (log scale, 1e-4 to 1e-1), the
+    reference frequency [rad/s] and amplitude [rad], friction and quantization on/off, the sample
+    period and the q1 filter time constant (text boxes in ms). The numbers come from
+    :class:`npid_lib.live_sweep.LiveSweep` (PID baseline and m1 curve cached per setting), the
+    figure from :class:`npid_lib.plots_live_sweep.LiveSweepArtists` on the ipympl canvas.
+
+    When only m1 changes, only the m1-dependent artists are repainted over a saved background
+    (:class:`npid_lib.plots_live_sweep.BlitRedraw`) and the changed pixels are sent at once;
+    any other change, or an axis that must rescale, draws the whole figure.
+
+    Attributes
+    ----------
+    model : LiveSweep
+    sweep_run : SweepRun, the current setting's runs and metrics
+    m1_curve : M1Curve, the current curve
+    n_full_draws, n_fast_draws : int, how each successful update was drawn
+    """
+
+    def __init__(self, setting: "live_sweep_maths.SweepSetting", model: "live_sweep_maths.LiveSweep"):
+        from . import plots_live_sweep
+
+        lo, hi = live_sweep_maths.Q0_RANGE
+        s = setting
+        controls = {
+            "m1": _slider(widgets.FloatSlider, "m1", s.m1, "maximum high-gain coefficient (Eqn 35); 0 is PID",
+                          min=live_sweep_maths.M1_RANGE[0], max=live_sweep_maths.M1_RANGE[1], step=0.1,
+                          readout_format=".1f"),
+            "q0": _slider(widgets.FloatLogSlider, "q0 (log scale)", s.q0, "transition width of Eqn (35)",
+                          base=10, min=math.log10(lo), max=math.log10(hi), step=0.05, readout_format=".2g"),
+            "freq": _slider(widgets.FloatSlider, "reference freq [rad/s]", s.freq, "sinusoid frequency",
+                            min=live_sweep_maths.FREQ_RANGE[0], max=live_sweep_maths.FREQ_RANGE[1], step=0.5,
+                            readout_format=".1f"),
+            "amplitude": _slider(widgets.FloatSlider, "amplitude [rad]", s.amplitude, "sinusoid amplitude",
+                                 min=live_sweep_maths.AMPLITUDE_RANGE[0], max=live_sweep_maths.AMPLITUDE_RANGE[1],
+                                 step=0.01, readout_format=".2f"),
+            "friction": _checkbox("Coulomb friction", s.friction, "friction with stiction in the plant"),
+            "quantization": _checkbox("sensor quantization", s.quantization, "12-bit ADC on both sensors"),
+            "ts_ms": _number_box("sample period [ms]", 1e3 * s.ts, "must divide the 10 s run"),
+            "tau_ms": _number_box("q1 filter tau [ms]", 1e3 * s.q1_filter_tau, "low-pass on q1; 0 = none"),
+        }
+        super().__init__(controls, "Live sweep: NPID against PID on the simulated SRV-02B (Section 6)",
+                         figsize=plots_live_sweep.FIGSIZE)
+        self.model = model
+        self.sweep_run = None
+        self.m1_curve = None
+        self.n_full_draws = 0
+        self.n_fast_draws = 0
+        self._needs_full = True
+        self.artists = plots_live_sweep.LiveSweepArtists(self.figure)
+        self.redraw = plots_live_sweep.BlitRedraw(self.figure, self.artists.dynamic_artists())
+        self.refresh()
+
+    @staticmethod
+    def setting_for(values: dict) -> "live_sweep_maths.SweepSetting":
+        """The SweepSetting of the control values (ms boxes converted to s; raises ValueError)."""
+        return live_sweep_maths.SweepSetting(
+            m1=values["m1"], q0=values["q0"], freq=values["freq"], amplitude=values["amplitude"],
+            friction=bool(values["friction"]), quantization=bool(values["quantization"]),
+            ts=1e-3 * values["ts_ms"], q1_filter_tau=1e-3 * values["tau_ms"])
+
+    def render(self, values: dict) -> None:
+        setting = self.setting_for(values)
+        run = self.model.run(setting)
+        curve = self.model.curve(setting)
+        with plots.style_context():
+            self._needs_full = self.artists.update(run, curve) or self._needs_full
+        self.sweep_run, self.m1_curve = run, curve
+        self.set_readout(self.readout_lines(run))
+
+    def refresh(self) -> None:
+        """Render the current values and draw them now (fast when only m1-dependent artists moved).
+
+        As :meth:`Dashboard.refresh`, an invalid setting shows its message instead of raising;
+        the figure is drawn here rather than by ``draw_idle`` so the repaint need not wait for
+        the browser to ask for it.
+        """
+        t0 = time.perf_counter()
+        try:
+            self.render(self.values())
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            self.show_message(str(exc))
+            return
+        self.clear_message()
+        if self._needs_full:
+            self.redraw.full()
+            self.n_full_draws += 1
+        elif self.redraw.fast():
+            self.n_fast_draws += 1
+        else:
+            self.n_full_draws += 1
+        self._needs_full = False
+        self.n_updates += 1
+        self.last_update_s = time.perf_counter() - t0
+
+    @staticmethod
+    def readout_lines(run) -> list[str]:
+        """The readout: the setting, then a PID / NPID / ratio table of the steady-state metrics."""
+        cell = "style='padding:1px 8px;text-align:right;font-family:monospace'"
+        head = "".join(f"<th {cell}>{h}</th>" for h in ("", "PID (m1 = 0)", f"NPID (m1 = {run.setting.m1:.1f})",
+                                                        "NPID / PID"))
+        body = "".join(
+            f"<tr><td style='padding:1px 8px'>{html.escape(label)}</td><td {cell}>{pid}</td>"
+            f"<td {cell}><b>{npid}</b></td><td {cell}>{ratio}</td></tr>"
+            for label, pid, npid, ratio in run.metric_rows()
+        )
+        return [
+            html.escape(run.setting_line()),
+            f"<table class='npid-live-metrics' style='border-collapse:collapse'><tr>{head}</tr>{body}</table>",
+            "steady state: metrics over the window after 3 s (whole reference periods); chatter: RMS change of "
+            "u per sample; high gain on: share of samples with k1 > 0",
+        ]
+
+
+def live_sweep(m1: float = live_sweep_maths.FIGURE4_M1, **settings) -> LiveSweepDashboard:
+    """The live sweep dashboard: drag m1 (and the rest) and see tracking, command, chatter and k1.
+
+    Parameters
+    ----------
+    m1 : float
+        Starting m1 [1] (Figure 4's 5).
+    **settings
+        Other starting values, fields of :class:`npid_lib.live_sweep.SweepSetting`: ``q0``,
+        ``freq`` [rad/s], ``amplitude`` [rad], ``friction``, ``quantization``, ``ts`` [s],
+        ``q1_filter_tau`` [s].
+
+    Returns
+    -------
+    LiveSweepDashboard
+        An ipywidgets VBox; display it (last expression of a cell).
+    """
+    known = {f.name for f in _fields(live_sweep_maths.SweepSetting)} - {"m1"}
+    unknown = sorted(set(settings) - known)
+    if unknown:
+        raise ValueError(f"{unknown[0]}: not a live sweep setting; expected one of {sorted(known)}")
+    setting = live_sweep_maths.SweepSetting(m1=m1, **settings)
+    return LiveSweepDashboard(setting, live_sweep_maths.LiveSweep())

@@ -39,6 +39,10 @@ STYLE = {
 HIGH_GAIN_COLOR = "#9ecae1"
 #: Colour of the time-to-arrive lines.
 LINE_COLOR = "#d62728"
+#: Line widths: the black sector boundary is drawn wider, underneath the dashed time-to-arrive
+#: line, so that both stay visible where they coincide (the slice int e = 0 of Figure 8).
+BOUNDARY_WIDTH = 3.0
+LINE_WIDTH = 1.5
 _REGION_CMAP = ListedColormap(["#ffffff", HIGH_GAIN_COLOR])
 
 
@@ -63,6 +67,19 @@ def label_state_axes(ax) -> None:
     """Axis labels of the (e, edot) plane with units."""
     ax.set_xlabel(r"position error $e$ [rad]")
     ax.set_ylabel(r"velocity error $\dot e$ [rad/s]")
+
+
+def _legend_handles(with_lines: bool = True) -> list:
+    """Legend entries of a Figure 8 panel (the time-to-arrive entry only when ``with_lines``)."""
+    handles = [
+        Patch(facecolor=HIGH_GAIN_COLOR, edgecolor="0.5", label=r"high gain allowed, $x^T Q_{k1} x \geq 0$"),
+        Patch(facecolor="white", edgecolor="0.5", label="low gain only"),
+        Line2D([], [], color="k", lw=BOUNDARY_WIDTH, label="sector boundary in this slice"),
+    ]
+    if with_lines:
+        handles.append(Line2D([], [], color=LINE_COLOR, lw=LINE_WIDTH, ls="--",
+                              label="time-to-arrive line (slice $\\int e = 0$)"))
+    return handles
 
 
 class SectorArtists:
@@ -98,7 +115,7 @@ class SectorArtists:
         ax.axhline(0.0, color="0.35", lw=0.8, zorder=1)
         ax.axvline(0.0, color="0.35", lw=0.8, zorder=1)
         self.boundary = None
-        self.lines = [ax.plot([], [], color=LINE_COLOR, lw=1.8, ls="--", zorder=3)[0] for _ in range(2)]
+        self.lines = [ax.plot([], [], color=LINE_COLOR, lw=LINE_WIDTH, ls="--", zorder=3)[0] for _ in range(2)]
         self.line_labels = [
             ax.text(0, 0, "", color=LINE_COLOR, fontsize=9, ha="left", va="bottom", zorder=4,
                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
@@ -116,13 +133,8 @@ class SectorArtists:
         self.title = ax.set_title(" ", fontsize=STYLE["axes.titlesize"])
         self.legend = None
         if legend:
-            handles = [
-                Patch(facecolor=HIGH_GAIN_COLOR, edgecolor="0.5", label=r"high gain allowed, $x^T Q_{k1} x \geq 0$"),
-                Patch(facecolor="white", edgecolor="0.5", label="low gain only"),
-                Line2D([], [], color="k", lw=0.9, label="sector boundary in this slice"),
-                Line2D([], [], color=LINE_COLOR, lw=1.8, ls="--", label="time-to-arrive line (slice $\\int e = 0$)"),
-            ]
-            self.legend = ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+            self.legend = ax.legend(handles=_legend_handles(), loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                                    borderaxespad=0.0)
         self.update(sector_slice, lines)
 
     @property
@@ -147,7 +159,7 @@ class SectorArtists:
         v = sector_slice.value
         if v.min() < 0 < v.max():
             self.boundary = self.ax.contour(
-                sector_slice.e, sector_slice.edot, v, levels=[0.0], colors="k", linewidths=0.9, zorder=2
+                sector_slice.e, sector_slice.edot, v, levels=[0.0], colors="k", linewidths=BOUNDARY_WIDTH, zorder=2
             )
         for i, (artist, label) in enumerate(zip(self.lines, self.line_labels)):
             if i < len(lines):
@@ -176,6 +188,7 @@ def plot_sectors(
     k: int = 0,
     num: int = 301,
     legend: bool = True,
+    show_time_to_arrive: bool = True,
 ) -> SectorArtists:
     """Figure 8: the region of the (e, edot) plane where high gain k is allowed, at fixed int e.
 
@@ -201,6 +214,10 @@ def plot_sectors(
         Grid points per axis.
     legend : bool
         Draw the legend to the right of the axes.
+    show_time_to_arrive : bool
+        Draw the time-to-arrive line(s). They are the boundary of the slice int e = 0 only;
+        in a slice int e = s the boundary line B'P x = 0 is shifted by -s P13/P11 in edot,
+        so pass False there and read the (always drawn) black boundary instead.
 
     Returns
     -------
@@ -210,4 +227,9 @@ def plot_sectors(
     sl = sectors.sector_slice(design, int_e, e_range, edot_range, num, k)
     with style_context():
         ax = new_axes(ax)
-        return SectorArtists(ax, sl, design.sector_lines(k), legend=legend)
+        lines = design.sector_lines(k) if show_time_to_arrive else []
+        artists = SectorArtists(ax, sl, lines, legend=legend and show_time_to_arrive)
+        if legend and not show_time_to_arrive:
+            artists.legend = ax.legend(handles=_legend_handles(with_lines=False), loc="upper left",
+                                       bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        return artists

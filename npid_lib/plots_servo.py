@@ -50,11 +50,14 @@ def plot_signals(t, signals: dict, ax=None, ylabel: str = "", title: str | None 
     return lines
 
 
-def plot_stick_slip(response: dict, ax=None, static_V: float | None = None, title: str | None = None):
+def plot_stick_slip(response: dict, ax=None, static_V: float | None = None, title: str | None = None,
+                    legend_kw: dict | None = None):
     """Applied voltage and velocity of an open-loop run, with the stuck intervals shaded.
 
-    ``response`` is the dict of :func:`npid_lib.servo.open_loop_response`.
+    ``response`` is the dict of :func:`npid_lib.servo.open_loop_response`. ``legend_kw`` is
+    passed to the legend (default ``{"loc": "upper right"}``).
     """
+    legend_kw = dict(legend_kw) if legend_kw is not None else {"loc": "upper right"}
     with plt.rc_context(_RC):
         ax = _ax(ax)
         t, u = response["t"][:-1], response["u"]
@@ -73,7 +76,7 @@ def plot_stick_slip(response: dict, ax=None, static_V: float | None = None, titl
         ax2.set_ylabel(r"$u$ [V]", color="C3")
         h1, l1 = ax.get_legend_handles_labels()
         h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, l1 + l2, loc="upper right")
+        ax.legend(h1 + h2, l1 + l2, **legend_kw)
         if title:
             ax.set_title(title)
     return art

@@ -44,7 +44,7 @@ def stats(times_s) -> tuple[float, float]:
 
 
 def drag_values(n: int, start: float = 5.0) -> list[float]:
-    """n slider values in 0.1 steps: up 2.5 from start, down 5, up again (a drag back and forth)."""
+    """n slider values in 0.1 steps, back and forth within 2.5 of start (a drag)."""
     path, m, step = [], start, 0.1
     while len(path) < n:
         m = round(m + step, 1)
@@ -57,7 +57,12 @@ def drag_values(n: int, start: float = 5.0) -> list[float]:
 
 def main(n: int = 60) -> None:
     dash = widgets.live_sweep()
-    dash.canvas.syncing_data_url = False  # as after the browser's "initialized" message
+    # the state of a canvas shown in a browser: the view has said "initialized" (frames go out
+    # as PNG diffs, no data URL) and has asked for its first frame ("draw")
+    dash.canvas.syncing_data_url = False
+    dash.canvas.handle_event({"type": "draw"})
+    if dash.n_browser_draws != 1:
+        raise SystemExit("the dashboard did not see the view's first draw")
     values = drag_values(n)
     for m in values[:5]:  # warm up caches and code paths
         dash.controls["m1"].value = m + 0.05

@@ -40,9 +40,12 @@ from .simulate import SimResult, simulate, simulate_batch, steady_state_metrics,
 
 #: m1 values of the RMS-error-versus-m1 curve (the m1 slider's range, 0 to 10) [1].
 M1_GRID = tuple(float(m) for m in np.linspace(0.0, 10.0, 21))
-#: Ranges of the live sweep's sliders: m1 [1], q0 (log scale), freq [rad/s], amplitude [rad].
+#: Ranges of the live sweep's sliders: m1 [1], freq [rad/s], amplitude [rad].
 M1_RANGE = (0.0, 10.0)
-Q0_RANGE = (1e-4, 1e-1)
+#: The q0 slider: log10 q0 in steps of 0.05 from about -4 to -1, on a grid through the
+#: paper's q0 = 0.006 (a browser snaps a slider's value to its grid).
+Q0_LOG10_STEP = 0.05
+Q0_LOG10_RANGE = (math.log10(0.006) - 36 * Q0_LOG10_STEP, math.log10(0.006) + 24 * Q0_LOG10_STEP)
 FREQ_RANGE = (1.0, 15.0)
 AMPLITUDE_RANGE = (0.01, 1.0)
 #: Entries kept in each cache (PID runs, m1 curves).

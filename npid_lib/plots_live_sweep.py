@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .live_sweep import M1_RANGE, M1Curve, SweepRun
@@ -34,7 +35,7 @@ NPID_COLOR = "#1f77b4"
 REF_COLOR = "#000000"
 COMMAND_COLOR = "#d62728"
 #: Figure size [inch] of the live sweep (the dashboard canvas is this at 100 dpi).
-FIGSIZE = (9.4, 6.2)
+FIGSIZE = (9.0, 6.0)
 
 
 #: Head room given to an axis limit when it is (re)set [1].
@@ -83,8 +84,8 @@ class LiveSweepArtists:
             if fig is None:
                 fig = plt.figure(figsize=FIGSIZE)
             self.fig = fig
-            gs = fig.add_gridspec(4, 2, width_ratios=(2.35, 1.0), left=0.075, right=0.985, bottom=0.075,
-                                  top=0.955, wspace=0.3, hspace=0.12)
+            gs = fig.add_gridspec(4, 2, width_ratios=(2.35, 1.0), left=0.08, right=0.985, bottom=0.08,
+                                  top=0.955, wspace=0.32, hspace=0.12)
             ay = fig.add_subplot(gs[0, 0])
             ae = fig.add_subplot(gs[1, 0], sharex=ay)
             au = fig.add_subplot(gs[2, 0], sharex=ay)
@@ -248,12 +249,27 @@ class BlitRedraw:
         self._size = canvas.get_width_height(physical=True)
         self._paint()
 
-    def full(self) -> None:
-        """A full draw of the figure (which saves a new background)."""
-        self.figure.canvas.draw()
+    def full(self, send: bool = True) -> None:
+        """A full draw of the figure (which saves a new background).
 
-    def fast(self) -> bool:
-        """Repaint the artists over the background and blit; a full draw when there is none yet.
+        Parameters
+        ----------
+        send : bool
+            True: ``canvas.draw()``, which on a web canvas also sends the frame; False: render
+            into the Agg buffer only.
+        """
+        if send:
+            self.figure.canvas.draw()
+        else:
+            FigureCanvasAgg.draw(self.figure.canvas)
+
+    def fast(self, send: bool = True) -> bool:
+        """Repaint the artists over the background (and blit); a full draw when there is none yet.
+
+        Parameters
+        ----------
+        send : bool
+            Call ``canvas.blit`` (on a web canvas: send the changed pixels) after painting.
 
         Returns
         -------
@@ -262,11 +278,12 @@ class BlitRedraw:
         """
         canvas = self.figure.canvas
         if self.background is None or self._size != canvas.get_width_height(physical=True):
-            self.full()
+            self.full(send)
             return False
         canvas.restore_region(self.background)
         self._paint()
-        canvas.blit(self.figure.bbox)
+        if send:
+            canvas.blit(self.figure.bbox)
         return True
 
 

@@ -348,20 +348,22 @@ class LiveSweepDashboard(Dashboard):
     model : LiveSweep
     sweep_run : SweepRun, the current setting's runs and metrics
     m1_curve : M1Curve, the current curve
-    n_full_draws, n_fast_draws : int, how each successful update was drawn
+    n_full_draws, n_fast_draws, n_deferred_draws : int, how each successful update was drawn
+        (deferred: left to the browser view's own draw request, before its first frame)
+    n_browser_draws : int, full draws a browser view asked for
     """
 
     def __init__(self, setting: "live_sweep_maths.SweepSetting", model: "live_sweep_maths.LiveSweep"):
         from . import plots_live_sweep
 
-        lo, hi = live_sweep_maths.Q0_RANGE
         s = setting
+        q0_lo, q0_hi = live_sweep_maths.Q0_LOG10_RANGE
         controls = {
             "m1": _slider(widgets.FloatSlider, "m1", s.m1, "maximum high-gain coefficient (Eqn 35); 0 is PID",
                           min=live_sweep_maths.M1_RANGE[0], max=live_sweep_maths.M1_RANGE[1], step=0.1,
                           readout_format=".1f"),
             "q0": _slider(widgets.FloatLogSlider, "q0 (log scale)", s.q0, "transition width of Eqn (35)",
-                          base=10, min=math.log10(lo), max=math.log10(hi), step=0.05, readout_format=".2g"),
+                          base=10, min=q0_lo, max=q0_hi, step=live_sweep_maths.Q0_LOG10_STEP, readout_format=".2g"),
             "freq": _slider(widgets.FloatSlider, "reference freq [rad/s]", s.freq, "sinusoid frequency",
                             min=live_sweep_maths.FREQ_RANGE[0], max=live_sweep_maths.FREQ_RANGE[1], step=0.5,
                             readout_format=".1f"),
@@ -380,10 +382,26 @@ class LiveSweepDashboard(Dashboard):
         self.m1_curve = None
         self.n_full_draws = 0
         self.n_fast_draws = 0
+        self.n_deferred_draws = 0
+        self.n_browser_draws = 0
         self._needs_full = True
+        self._own_draw = False
         self.artists = plots_live_sweep.LiveSweepArtists(self.figure)
         self.redraw = plots_live_sweep.BlitRedraw(self.figure, self.artists.dynamic_artists())
+        self.canvas.mpl_connect("draw_event", self._count_browser_draw)
+        # layout: sliders beside the metrics, switches and text boxes below, then the figure
+        c = self.controls
+        sliders = widgets.VBox([c["m1"], c["q0"], c["freq"], c["amplitude"]], layout=widgets.Layout(min_width="400px"))
+        switches = widgets.HBox([c["friction"], c["quantization"], c["ts_ms"], c["tau_ms"]])
+        self.readout.layout = widgets.Layout(min_width="430px", max_width="520px")
+        self.children = (self.children[0], widgets.HBox([sliders, self.readout]), switches, self.message, self.canvas)
         self.refresh()
+
+    def _count_browser_draw(self, event) -> None:
+        """Count the full draws this dashboard did not start (a browser view asked for them)."""
+        if not self._own_draw:
+            self.n_browser_draws += 1
+            self._needs_full = False  # that draw showed the current artists
 
     @staticmethod
     def setting_for(values: dict) -> "live_sweep_maths.SweepSetting":
@@ -416,13 +434,32 @@ class LiveSweepDashboard(Dashboard):
             self.show_message(str(exc))
             return
         self.clear_message()
-        if self._needs_full:
-            self.redraw.full()
-            self.n_full_draws += 1
-        elif self.redraw.fast():
-            self.n_fast_draws += 1
-        else:
-            self.n_full_draws += 1
+        # Frames are sent eagerly only once a browser view has connected (ipympl's
+        # ``syncing_data_url`` is False) and has drawn a first frame it asked for itself.
+        # Before a view connects, render into the Agg buffer only: ipympl 0.10 would store each
+        # sent frame as a data URL without its "data:image/png;base64," prefix, which the
+        # browser then fails to show. While the view is still setting up its canvas, leave the
+        # frame to the view's own draw request (``draw_idle``): frames sent earlier can be lost
+        # to its resize, and later frames are only differences.
+        connected = not getattr(self.canvas, "syncing_data_url", False)
+        self._own_draw = True
+        try:
+            if connected and self.n_browser_draws == 0:
+                self.canvas.draw_idle()
+                self.n_deferred_draws += 1
+                self._needs_full = True
+                self.n_updates += 1
+                self.last_update_s = time.perf_counter() - t0
+                return
+            if self._needs_full:
+                self.redraw.full(connected)
+                self.n_full_draws += 1
+            elif self.redraw.fast(connected):
+                self.n_fast_draws += 1
+            else:
+                self.n_full_draws += 1
+        finally:
+            self._own_draw = False
         self._needs_full = False
         self.n_updates += 1
         self.last_update_s = time.perf_counter() - t0
@@ -439,10 +476,12 @@ class LiveSweepDashboard(Dashboard):
             for label, pid, npid, ratio in run.metric_rows()
         )
         return [
-            html.escape(run.setting_line()),
-            f"<table class='npid-live-metrics' style='border-collapse:collapse'><tr>{head}</tr>{body}</table>",
-            "steady state: metrics over the window after 3 s (whole reference periods); chatter: RMS change of "
-            "u per sample; high gain on: share of samples with k1 > 0",
+            f"<div style='line-height:1.35'>{html.escape(run.setting_line())}</div>"
+            f"<table class='npid-live-metrics' style='border-collapse:collapse;line-height:1.3'><tr>{head}</tr>{body}"
+            "</table>"
+            "<div style='font-size:11px;line-height:1.3;color:#555'>steady state: metrics over the window after 3 s "
+            "(whole reference periods); chatter: RMS change of u per sample; high gain on: share of samples with "
+            "k1 &gt; 0</div>",
         ]
 
 

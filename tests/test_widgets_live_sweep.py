@@ -58,7 +58,10 @@ def _check_readout_matches(dash, **kw):
 def test_builds_with_figure4_defaults(dash):
     assert set(dash.controls) == {"m1", "q0", "freq", "amplitude", "friction", "quantization", "ts_ms", "tau_ms"}
     assert dash.controls["m1"].value == 5.0 and (dash.controls["m1"].min, dash.controls["m1"].max) == (0.0, 10.0)
-    assert dash.controls["q0"].min == pytest.approx(-4.0) and dash.controls["q0"].max == pytest.approx(-1.0)
+    q0 = dash.controls["q0"]  # log10 q0 from about -4 to -1 on a 0.05 grid through the paper's 0.006
+    assert q0.min == pytest.approx(-4.0, abs=0.05) and q0.max == pytest.approx(-1.0, abs=0.05)
+    k = (np.log10(0.006) - q0.min) / q0.step
+    assert k == pytest.approx(round(k), abs=1e-9)
     assert dash.error is None and dash.n_updates == 1 and dash.n_full_draws == 1
     nbagg = sys.modules["ipympl.backend_nbagg"]
     assert isinstance(dash.canvas, nbagg.Canvas)
@@ -203,3 +206,20 @@ def test_static_figure_draws_the_same_numbers():
         assert [t.get_text() for t in art.legend.get_texts()] == ["reference y_d", "PID (m1 = 0)", "NPID (m1 as set)"]
     finally:
         plt.close(fig)
+
+
+def test_frames_wait_for_the_browser_view(dash):
+    """No frame is sent before a view connects; the first one is left to the view's own request."""
+    canvas = dash.canvas
+    dash.controls["m1"].value = 5.5
+    assert canvas._data_url is None  # nothing sent, so no data URL (ipympl 0.10 would store it unprefixed)
+    canvas.syncing_data_url = False  # the view said "initialized"
+    deferred = dash.n_deferred_draws
+    dash.controls["m1"].value = 5.6
+    assert dash.n_deferred_draws == deferred + 1 and dash.n_browser_draws == 0
+    canvas.handle_event({"type": "draw"})  # the view asks for its first frame
+    assert dash.n_browser_draws == 1 and not canvas._png_is_old  # drawn and sent
+    fast = dash.n_fast_draws
+    dash.controls["m1"].value = 5.7
+    assert dash.n_fast_draws == fast + 1  # from now on frames go out at once
+    assert not canvas._png_is_old and canvas._data_url is None

@@ -16,7 +16,7 @@ def _axes(ax):
 
 
 def plot_phase_response(sim, ax=None, label: Optional[str] = None, shade_stiff: bool = True,
-                        k_soft: Optional[float] = None, **line_kw) -> list:
+                        k_soft: Optional[float] = None, shade_label: Optional[str] = None, **line_kw) -> list:
     """e(t) of a :class:`~npid_lib.phase_rule.PhaseRuleSimulation`, stiff-spring intervals shaded.
 
     Parameters
@@ -30,6 +30,8 @@ def plot_phase_response(sim, ax=None, label: Optional[str] = None, shade_stiff: 
         Shade the intervals where k_p > k_soft.
     k_soft : float, optional
         The soft stiffness [N/m]; default the smallest k_p in the run.
+    shade_label : str, optional
+        Legend label of the shading (none by default, so only the line appears in a legend).
     """
     ax = _axes(ax)
     artists = ax.plot(sim.t, sim.e, label=label, **line_kw)
@@ -37,7 +39,8 @@ def plot_phase_response(sim, ax=None, label: Optional[str] = None, shade_stiff: 
         soft = np.min(sim.k_p) if k_soft is None else k_soft
         stiff = sim.k_p > soft
         artists.append(ax.fill_between(sim.t, 0, 1, where=stiff, transform=ax.get_xaxis_transform(),
-                                       color=artists[0].get_color(), alpha=0.12, linewidth=0))
+                                       color=artists[0].get_color(), alpha=0.12, linewidth=0,
+                                       label=shade_label))
     ax.set_xlabel("t [s]")
     ax.set_ylabel("e [m]")
     ax.axhline(0.0, color="0.6", linewidth=0.6)

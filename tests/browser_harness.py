@@ -332,23 +332,46 @@ def open_and_run(browser, server: JupyterLabServer, name: str, timeout_s: float 
 
 
 # ----------------------------------------------------------------------------- fixtures
+# Each test module imports these fixtures, so pytest holds one "session" instance of each per
+# module. One Playwright driver can run per thread (a second sync_playwright() inside the first
+# one's event loop fails), so the browser is shared by every module's instance: started by the
+# first, closed when the last is torn down.
+_SHARED: dict = {"users": 0}
+
+
 @pytest.fixture(scope="session")
 def browser():
     """Headless Debian Chromium driven by Playwright (skipped, or failed under CI, if missing)."""
     path = require_chromium()
-    from playwright.sync_api import sync_playwright
+    if _SHARED["users"] == 0:
+        from playwright.sync_api import sync_playwright
 
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=path, headless=True, args=CHROMIUM_ARGS)
+        pw = sync_playwright().start()
         try:
-            yield b
-        finally:
-            b.close()
+            _SHARED["browser"] = pw.chromium.launch(executable_path=path, headless=True, args=CHROMIUM_ARGS)
+        except BaseException:
+            pw.stop()
+            raise
+        _SHARED["playwright"] = pw
+    _SHARED["users"] += 1
+    try:
+        yield _SHARED["browser"]
+    finally:
+        _SHARED["users"] -= 1
+        if _SHARED["users"] == 0:
+            try:
+                _SHARED.pop("browser").close()
+            finally:
+                _SHARED.pop("playwright").stop()
 
 
 @pytest.fixture(scope="session")
 def jupyterlab(browser, tmp_path_factory):
-    """A JupyterLab server on a copy of notebooks/ (see module docstring); stopped at the end."""
+    """A JupyterLab server on a copy of notebooks/ (see module docstring); stopped at the end.
+
+    Not shared between test modules: each has its own server, so JupyterLab's restored
+    workspace never shows another module's notebooks.
+    """
     server = JupyterLabServer(tmp_path_factory.mktemp("jupyterlab"))
     try:
         server.start()

@@ -71,7 +71,7 @@ class SweepSetting:
     quantization : bool
         12-bit ADC quantization of both sensors, or ideal sensors.
     ts : float
-        Sample period [s] (1 ms); must divide the 10 s run into whole samples.
+        Sample period [s] (1 ms), at most 0.1 s; must divide the 10 s run into whole samples.
     q1_filter_tau : float
         Time constant of the low-pass filter on q1 [s], >= 0 (10 ms; 0: no filter).
     """
@@ -97,8 +97,10 @@ class SweepSetting:
             if not isinstance(v, (bool, np.bool_)):
                 raise ValueError(f"{name}: expected True or False, got {v!r}")
             object.__setattr__(self, name, bool(v))
+        if self.ts > 0.1:
+            raise ValueError(f"ts: expected a sample period of at most 100 ms, got ts = {1e3 * self.ts:g} ms")
         ratio = DURATION_S / self.ts
-        if abs(ratio - round(ratio)) > 1e-6 * ratio or round(ratio) * self.ts <= SETTLE_S + 2 * self.ts:
+        if abs(ratio - round(ratio)) > 1e-6 * ratio:
             raise ValueError(f"ts: expected a sample period that divides the {DURATION_S:g} s run into whole "
                              f"samples (e.g. 0.5, 1, 2 or 5 ms), got ts = {1e3 * self.ts:g} ms")
 

@@ -47,18 +47,18 @@ def _needed(*arrays, floor: float) -> float:
     return max([floor] + [float(np.max(np.abs(a))) for a in arrays if np.size(a)])
 
 
-def _sticky(ax, need: float, symmetric: bool = True) -> bool:
-    """Set ax's y-limits to +-HEADROOM*need (or 0..) unless the current ones fit; True if changed.
+def _sticky(ax, need: float, keep: bool, symmetric: bool = True) -> bool:
+    """Set ax's y-limits to +-HEADROOM*need (or from about 0) unless ``keep`` and the current ones fit.
 
-    The current limits are kept while ``need`` lies between half of them and all of them, so
-    that small changes (an m1 step) leave the axis, its ticks and its labels untouched.
+    With ``keep`` the current limits stay while ``need`` lies between half of them and all of
+    them, so that small changes (an m1 step) leave the axis, its ticks and its labels
+    untouched. Returns True when the limits changed.
     """
-    lo, hi = ax.get_ylim()
-    if getattr(ax, "_npid_sticky", False) and 0.5 * hi <= need <= hi:
+    hi = ax.get_ylim()[1]
+    if keep and 0.5 * hi <= need <= hi:
         return False
     top = HEADROOM * need
     ax.set_ylim(-top if symmetric else -0.04 * top, top)
-    ax._npid_sticky = True
     return True
 
 
@@ -117,6 +117,7 @@ class LiveSweepArtists:
                                          mew=2.0, color=COMMAND_COLOR, label="this m1")
             self.m1_marker_lines = [ax.axvline(0.0, color=COMMAND_COLOR, lw=0.8, alpha=0.6) for ax in (ce, cu)]
             self.lines = L
+            self._base = None  # the non-m1 setting now shown
             ay.set_ylabel("position [rad]")
             ae.set_ylabel("error e [mrad]")
             au.set_ylabel("command u [V]")
@@ -167,7 +168,7 @@ class LiveSweepArtists:
         s, npid, pid = run.setting, run.npid, run.pid
         t = npid.t
         base = (s.pid_key(), s.q0, None if curve is None else curve.key)
-        full = base != getattr(self, "_base", None)
+        full = base != self._base
         if full:
             self._base = base
             L["y_ref"].set_data(t, npid.y_d)
@@ -181,18 +182,17 @@ class LiveSweepArtists:
                 f"{s.amplitude:.3g} rad at {s.freq:.3g} rad/s; q0 = {s.q0:.3g}; friction "
                 f"{'on' if s.friction else 'off'}, quantization {'on' if s.quantization else 'off'}; "
                 f"Ts = {1e3 * s.ts:.3g} ms; q1 filter {1e3 * s.q1_filter_tau:.3g} ms")
-            for ax in A.values():
-                ax._npid_sticky = False
         L["y_npid"].set_data(t, npid.y)
         L["e_npid"].set_data(t, 1e3 * npid.e)
         L["u_npid"].set_data(t, npid.u)
         L["k1_npid"].set_data(t, npid.k1)
         L["k1_m1"].set_data([t[0], t[-1]], [s.m1, s.m1])
         self.m1_text.set_text(f"NPID m1 = {s.m1:.2f}")
-        full |= _sticky(A["y"], 1.2 * _needed(npid.y_d, npid.y, pid.y, floor=1e-3))
-        full |= _sticky(A["e"], _needed(1e3 * npid.e, 1e3 * pid.e, floor=1.0))
-        full |= _sticky(A["u"], _needed(npid.u, pid.u, floor=0.1))
-        full |= _sticky(A["k1"], max(s.m1, 0.5), symmetric=False)
+        keep = not full  # a new base setting: fit every axis afresh
+        full |= _sticky(A["y"], 1.2 * _needed(npid.y_d, npid.y, pid.y, floor=1e-3), keep)
+        full |= _sticky(A["e"], _needed(1e3 * npid.e, 1e3 * pid.e, floor=1.0), keep)
+        full |= _sticky(A["u"], _needed(npid.u, pid.u, floor=0.1), keep)
+        full |= _sticky(A["k1"], max(s.m1, 0.5), keep, symmetric=False)
         m = run.metrics
         if curve is not None:
             if full:
@@ -204,8 +204,8 @@ class LiveSweepArtists:
             top_u = max(float(np.max(curve.max_command_V)), m["max_command_V"])
         else:
             top_e, top_u = 1e3 * max(m["rms_error_rad"], run.pid_metrics["rms_error_rad"]), m["max_command_V"]
-        full |= _sticky(A["curve_e"], max(top_e, 1e-3), symmetric=False)
-        full |= _sticky(A["curve_u"], max(top_u, 1e-3), symmetric=False)
+        full |= _sticky(A["curve_e"], max(top_e, 1e-3), keep, symmetric=False)
+        full |= _sticky(A["curve_u"], max(top_u, 1e-3), keep, symmetric=False)
         L["curve_e_now"].set_data([s.m1], [1e3 * m["rms_error_rad"]])
         L["curve_u_now"].set_data([s.m1, s.m1], [m["rms_command_V"], m["max_command_V"]])
         for ln in self.m1_marker_lines:

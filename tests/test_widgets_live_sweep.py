@@ -155,6 +155,7 @@ def test_curve_is_simulate_batch_over_the_m1_grid(dash):
 @pytest.mark.parametrize("control, value, name", [
     ("ts_ms", 3.0, "ts"),  # 10 s / 3 ms is not a whole number of samples
     ("ts_ms", 0.0, "ts"),
+    ("ts_ms", 200.0, "ts"),  # longer than the 100 ms allowed
     ("tau_ms", -5.0, "q1_filter_tau"),
 ])
 def test_bad_setting_shows_a_message_and_recovers(dash, control, value, name):

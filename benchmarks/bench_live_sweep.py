@@ -110,8 +110,8 @@ def main(n: int = 60) -> None:
     print(f"simulation alone (NPID run + metrics, PID cached): median {med_s:.1f} ms, p90 {p90_s:.1f} ms")
     print(f"m1 curve (simulate_batch, {model.m1_grid.size} m1 values; non-m1 changes only): median {med_c:.0f} ms")
     print(f"simulation + forced full draw (fig.canvas.draw()): median {med_f:.1f} ms, p90 {p90_f:.1f} ms")
-    print(f"dashboard update (simulation + redraw + PNG diff frame): median {med_u:.1f} ms, p90 {p90_u:.1f} ms; "
-          f"{n_fast} fast redraws, {n_full} full draws (axis rescaled)")
+    print(f"dashboard update (simulation + redraw + PNG diff frame): median {med_u:.1f} ms, p90 {p90_u:.1f} ms, "
+          f"max {1e3 * max(updates):.1f} ms; {n_fast} fast redraws, {n_full} full draws (axis rescaled)")
     print(f"dashboard update median {med_u:.1f} ms / budget {BUDGET_MS:.0f} ms = {med_u / BUDGET_MS:.2f} "
           f"(p90 {p90_u / BUDGET_MS:.2f})  [{'met' if med_u <= BUDGET_MS else 'MISSED'}]")
 

@@ -51,7 +51,14 @@ INSTALL_HINT = "install Debian's Chromium with: apt-get update && apt-get instal
 
 # ----------------------------------------------------------------------------- Chromium
 def find_chromium() -> str | None:
-    """Path of a Chromium executable (/usr/bin/chromium, else `chromium` on PATH) or None."""
+    """Path of a Chromium executable, or None.
+
+    ``NPID_CHROMIUM`` (an executable path) wins when set, e.g. a preinstalled Google Chrome on
+    a hosted CI runner; otherwise Debian's /usr/bin/chromium, else `chromium` on PATH.
+    """
+    override = os.environ.get("NPID_CHROMIUM")
+    if override:
+        return override if os.access(override, os.X_OK) else None
     if os.access("/usr/bin/chromium", os.X_OK):
         return "/usr/bin/chromium"
     return shutil.which("chromium")

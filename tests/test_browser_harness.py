@@ -41,3 +41,13 @@ def test_server_url_carries_the_token(tmp_path):
     assert url.startswith("http://127.0.0.1:") and url.endswith(f"?token={server.token}")
     assert server.url("api/status?x=1").endswith(f"&token={server.token}")
     server.stop()  # never started: a no-op
+
+
+def test_npid_chromium_overrides_the_search(monkeypatch, tmp_path):
+    exe = tmp_path / "chrome"
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    monkeypatch.setenv("NPID_CHROMIUM", str(exe))
+    assert browser_harness.find_chromium() == str(exe)
+    monkeypatch.setenv("NPID_CHROMIUM", str(tmp_path / "missing"))
+    assert browser_harness.find_chromium() is None

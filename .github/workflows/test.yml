@@ -16,9 +16,9 @@ jobs:
       - uses: actions/setup-python@v5
         with:
           python-version: "3.11"
-      - name: Headless Chromium for the browser tests
-        run: sudo apt-get update && sudo apt-get install -y chromium || sudo apt-get install -y chromium-browser
+      # Hosted runners ship Google Chrome; the browser tests drive it headless through Playwright
+      # (no browser download). On a Debian machine, `apt-get install chromium` serves instead.
       - name: make test
         env:
           CI: "true"
-        run: make test
+        run: NPID_CHROMIUM="$(command -v google-chrome || command -v chromium)" make test

@@ -11,7 +11,7 @@ import matplotlib as mpl
 import numpy as np
 
 from . import paper
-from .experiments import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S, Figure4Runs, Figure5Sweep
+from .experiments import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S, Figure4Runs, Figure5Sweep, chatter_index
 
 #: rcParams of the experiment figures (applied only inside the helpers).
 STYLE = {"axes.grid": True, "grid.alpha": 0.3, "axes.titlesize": 10.5, "axes.labelsize": 9.5,
@@ -37,7 +37,7 @@ def _color(i: int) -> str:
     return M1_COLORS[i % len(M1_COLORS)]
 
 
-def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0)) -> dict:
+def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0), split_control: bool = True) -> dict:
     """Figure 4: motion, error, control and k1(t) for PID and NPID tracking a sinusoid.
 
     Parameters
@@ -45,45 +45,62 @@ def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0)) -> dict:
     runs : Figure4Runs
         From :func:`npid_lib.experiments.figure4_runs`.
     fig : matplotlib.figure.Figure, optional
-        Figure to draw on (cleared of nothing; four axes are added). A new one when None.
+        Figure to draw on (cleared of nothing; the axes are added). A new one when None.
     t_range : (float, float)
         Time window shown [s].
+    split_control : bool
+        Draw the PID and NPID commands in two panels with the same scale (five axes), so neither
+        hides the other's chatter; False overlays them in one panel (four axes). The legend of each
+        command gives its chatter index over the window shown (RMS change per sample [V],
+        :func:`npid_lib.experiments.chatter_index`).
 
     Returns
     -------
     dict
-        ``axes`` (the four Axes) and ``lines`` (every Line2D drawn).
+        ``axes`` (the four or five Axes, top to bottom) and ``lines`` (every Line2D drawn).
     """
     with mpl.rc_context(STYLE):
         if fig is None:
-            fig = _new_figure((8.0, 8.2))
-        axes = fig.subplots(4, 1, sharex=True)
+            fig = _new_figure((8.0, 9.4 if split_control else 8.2))
+        n = 5 if split_control else 4
+        axes = fig.subplots(n, 1, sharex=True)
+        ax_y, ax_e, ax_k = axes[0], axes[1], axes[-1]
+        ax_u = (axes[2], axes[3]) if split_control else (axes[2], axes[2])
         pid, npid = runs.pid, runs.npid
         sel = (pid.t >= t_range[0]) & (pid.t <= t_range[1])
         t = pid.t[sel]
         lines = []
-        lines += axes[0].plot(t, pid.y_d[sel], color="black", lw=1.0, ls="--", label="reference $y_d$")
-        lines += axes[0].plot(t, pid.y[sel], color=PID_COLOR, lw=1.1, label="PID ($m_1$ = 0)")
-        lines += axes[0].plot(t, npid.y[sel], color=NPID_COLOR, lw=1.1, label=f"NPID ($m_1$ = {npid.controller.m1:g})")
-        axes[0].set_ylabel("motion $y$ [rad]")
-        axes[0].legend(loc="upper right", ncol=3)
-        for r, c, name in ((pid, PID_COLOR, "PID"), (npid, NPID_COLOR, "NPID")):
-            lines += axes[1].plot(t, 1e3 * r.e[sel], color=c, lw=0.9, label=name)
-            lines += axes[2].plot(t, r.u[sel], color=c, lw=0.7, label=name)
-        axes[1].set_ylabel("error $e$ [mrad]")
-        axes[1].axhline(0.0, color="0.5", lw=0.6)
-        axes[1].legend(loc="upper right", ncol=2)
-        axes[2].set_ylabel("control $u$ [V]")
-        axes[2].legend(loc="upper right", ncol=2)
-        lines += axes[3].plot(t, npid.k1[sel], color=NPID_COLOR, lw=0.8, label="NPID $k_1(t)$, Eqn (35)")
-        axes[3].axhline(npid.controller.m1, color="0.4", lw=0.8, ls=":", label=f"$m_1$ = {npid.controller.m1:g}")
-        axes[3].set_ylim(-0.2, npid.controller.m1 * 1.15 + 0.1)
-        axes[3].set_ylabel("$k_1$ [1]")
-        axes[3].set_xlabel("time $t$ [s]")
-        axes[3].legend(loc="upper right", ncol=2)
+        lines += ax_y.plot(t, pid.y_d[sel], color="black", lw=1.0, ls="--", label="reference $y_d$")
+        lines += ax_y.plot(t, pid.y[sel], color=PID_COLOR, lw=1.1, label="PID ($m_1$ = 0)")
+        lines += ax_y.plot(t, npid.y[sel], color=NPID_COLOR, lw=1.1, label=f"NPID ($m_1$ = {npid.controller.m1:g})")
+        ax_y.set_ylabel("motion $y$ [rad]")
+        ax_y.legend(loc="upper left", ncol=3)
+        for r, c, name, ax in ((pid, PID_COLOR, "PID", ax_u[0]), (npid, NPID_COLOR, "NPID", ax_u[1])):
+            lines += ax_e.plot(t, 1e3 * r.e[sel], color=c, lw=0.9, label=name)
+            chatter = chatter_index(r.u[sel]) if t.size > 1 else float("nan")
+            lines += ax.plot(t, r.u[sel], color=c, lw=0.7, label=f"{name}: chatter {chatter:.3f} V/sample")
+        ax_e.set_ylabel("error $e$ [mrad]")
+        ax_e.axhline(0.0, color="0.5", lw=0.6)
+        ax_e.legend(loc="upper left", ncol=2)
+        if split_control:
+            lo = min(ax.get_ylim()[0] for ax in ax_u)
+            hi = max(ax.get_ylim()[1] for ax in ax_u)
+            for ax, name in zip(ax_u, ("PID", "NPID")):
+                ax.set_ylim(lo, hi)
+                ax.set_ylabel(f"{name} $u$ [V]")
+                ax.legend(loc="upper right")
+        else:
+            ax_u[0].set_ylabel("control $u$ [V]")
+            ax_u[0].legend(loc="upper right", ncol=2)
+        lines += ax_k.plot(t, npid.k1[sel], color=NPID_COLOR, lw=0.8, label="NPID $k_1(t)$, Eqn (35)")
+        ax_k.axhline(npid.controller.m1, color="0.4", lw=0.8, ls=":", label=f"$m_1$ = {npid.controller.m1:g}")
+        ax_k.set_ylim(-0.2, npid.controller.m1 * 1.4 + 0.1)
+        ax_k.set_ylabel("$k_1$ [1]")
+        ax_k.set_xlabel("time $t$ [s]")
+        ax_k.legend(loc="upper right", ncol=2)
         noise = "with" if runs.settings.get("noise") else "without"
-        axes[0].set_title(f"Paper Figure 4 (simulated): PID vs NPID tracking {runs.amplitude:g} sin({runs.freq:g} t) rad, "
-                          f"{noise} sensor noise")
+        ax_y.set_title(f"Paper Figure 4 (simulated): PID vs NPID tracking {runs.amplitude:g} sin({runs.freq:g} t) rad, "
+                       f"{noise} sensor noise")
         fig.align_ylabels(axes)
         fig.tight_layout()
     return {"axes": list(axes), "lines": lines}
@@ -140,8 +157,19 @@ def figure5(sweep: Figure5Sweep, fig=None) -> dict:
     return {"axes": [ax, axd], "lines": lines}
 
 
-def figure6(sweep: Figure5Sweep, ax=None) -> list:
-    """Figure 6: RMS command [V] against frequency for each m1; shades the grouped range (<= 10 rad/s)."""
+def figure6(sweep: Figure5Sweep, ax=None, ratio_ax=None) -> list:
+    """Figure 6: RMS command [V] against frequency for each m1; shades the grouped range (<= 10 rad/s).
+
+    Parameters
+    ----------
+    sweep : Figure5Sweep
+        From :func:`npid_lib.experiments.figure5_sweep`.
+    ax : matplotlib.axes.Axes, optional
+        Axes for the RMS commands; a new figure when None.
+    ratio_ax : matplotlib.axes.Axes, optional
+        When given, each NPID command divided by the PID's (m1 = 0) at the same frequency [1] is
+        drawn there, where differences of a few per cent that overlap in ``ax`` can be read.
+    """
     with mpl.rc_context(STYLE):
         ax = _new_axes(ax)
         lines = _per_m1(ax, sweep, sweep.rms_command_V)
@@ -150,6 +178,17 @@ def figure6(sweep: Figure5Sweep, ax=None) -> list:
         ax.set_ylabel("RMS command [V]")
         ax.set_title("Paper Figure 6 (simulated): RMS command")
         ax.legend(loc="upper left")
+        if ratio_ax is not None:
+            pid = sweep.rms_command_V[0]
+            for i in range(1, sweep.m1.size):
+                lines += ratio_ax.plot(sweep.frequency_rad_s, sweep.rms_command_V[i] / pid, marker="o", ms=3.5,
+                                       lw=1.2, color=_color(i), label=f"$m_1$ = {sweep.m1[i]:g}")
+            lines.append(ratio_ax.axhline(1.0, color=_color(0), lw=1.0, label="PID"))
+            lines.append(ratio_ax.axvspan(sweep.frequency_rad_s.min(), GROUPED_UP_TO_RAD_S, color="0.9", lw=0))
+            ratio_ax.set_ylabel("RMS command / PID's [1]")
+            ratio_ax.set_xlabel("reference frequency [rad/s]")
+            ratio_ax.legend(loc="upper left", ncol=4)
+            ax.set_xlabel("")
     return lines
 
 

@@ -68,17 +68,37 @@ def plot_lyapunov(t, V, ax=None, label: Optional[str] = None, log: bool = True, 
 
 
 def plot_error_norm(t, norm, ax=None, x_bar: Optional[float] = None, ultimate: Optional[float] = None,
-                    label: Optional[str] = None, **kw) -> list:
-    """||x~(t)|| with the Eqn (27) radius x-bar and (optionally) the ultimate bound as lines."""
+                    label: Optional[str] = None,
+                    ylabel: str = r"$\|\tilde x\|$ (mixed units: rad/s, rad, rad s)", **kw) -> list:
+    """||x~(t)|| (log scale) with the Eqn (27) radius x-bar and (optionally) the ultimate bound as lines.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s].
+    norm : array_like
+        Euclidean norm of the error state [edot, e, int e]; its entries are in rad/s, rad and
+        rad s, so the norm is in mixed units.
+    ax : matplotlib Axes, optional
+    x_bar : float, optional
+        Radius of Eqn (27), drawn dashed.
+    ultimate : float, optional
+        Radius of the smallest ball containing the V-level set, drawn dotted.
+    label : str, optional
+        Legend label of the curve.
+    ylabel : str
+        Axis label.
+    """
     ax = _axes(ax)
     artists = ax.semilogy(t, norm, label=label, **kw)
     if x_bar is not None:
-        artists.append(ax.axhline(x_bar, color="k", linestyle="--", linewidth=1.0, label="x-bar, Eqn (27)"))
+        artists.append(ax.axhline(x_bar, color="k", linestyle="--", linewidth=1.0,
+                                  label=r"$\bar x$, Eqn (27)"))
     if ultimate is not None:
         artists.append(ax.axhline(ultimate, color="k", linestyle=":", linewidth=1.0,
-                                  label="ultimate bound (V-level set)"))
+                                  label="ultimate bound ($V$-level set)"))
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("||x~||")
+    ax.set_ylabel(ylabel)
     return artists
 
 

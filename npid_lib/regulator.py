@@ -117,6 +117,25 @@ def set_point_reference(y_d: float) -> Reference:
     return ref
 
 
+def ramp_reference(rate: float) -> Reference:
+    """x_d = [v, v t, v t^2 / 2] for the ramp y_d = v t: int y_d grows quadratically (footnote 1).
+
+    In the states [ydot, y, int y] of Eqn (33), xi = xdot_d - A x_d = [a0 v, 0, 0] is constant
+    (Eqn 24), so Theorem 2 applies with xi-bar = a0 |v|.
+
+    Parameters
+    ----------
+    rate : float
+        Ramp rate v [rad/s].
+    """
+    v = _checks.finite_scalar("rate", rate)
+
+    def ref(t: float):
+        return np.array([v, v * t, v * t * t / 2.0]), np.array([0.0, v, v * t])
+
+    return ref
+
+
 def simulate(
     design: NPIDDesign,
     x0,

@@ -78,6 +78,19 @@ def test_set_point_integral_grows_error_integral_bounded(design):
     assert regulator.max_relative_increase(sim.V) <= V_TOL  # xi = 0 for a set point: Theorem 1 applies
 
 
+def test_ramp_reference_xi_constant(design):
+    # y_d = v t: xi = xdot_d - A x_d = [a0 v, 0, 0] at every t (footnote 1, Eqn 24)
+    ref = regulator.ramp_reference(0.5)
+    for t in (0.0, 1.3, 8.0):
+        x_d, xdot_d = ref(t)
+        assert x_d == pytest.approx([0.5, 0.5 * t, 0.25 * t * t])
+        assert xdot_d - design.A @ x_d == pytest.approx([0.5 * srv02b.A0, 0.0, 0.0], abs=1e-12)
+    h = 1e-6  # xdot_d is the time derivative of x_d
+    assert (ref(2.0 + h)[0] - ref(2.0 - h)[0]) / (2 * h) == pytest.approx(ref(2.0)[1], rel=1e-6)
+    with pytest.raises(ValueError, match="rate"):
+        regulator.ramp_reference(float("nan"))
+
+
 def test_simulate_validates(design):
     with pytest.raises(ValueError, match="rule"):
         regulator.simulate(design, X0, 1.0, rule="sometimes")

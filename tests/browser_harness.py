@@ -405,6 +405,26 @@ def open_notebook(browser, jupyterlab):
             pass
 
 
+READOUT_SELECTOR = ".npid-readout"  #: the dashboards' metrics readout (npid_lib.widgets)
+
+
+def changed_pixels(a: bytes, b: bytes) -> int:
+    """Number of pixels that differ between two PNG screenshots of the same element."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    ia, ib = (np.asarray(Image.open(io.BytesIO(png)).convert("RGB")) for png in (a, b))
+    assert ia.shape == ib.shape, f"canvas size changed from {ia.shape} to {ib.shape}"
+    return int((ia != ib).any(axis=-1).sum())
+
+
+def readout_text(nb: "NotebookPage") -> str:
+    """The text of the first dashboard readout on the page."""
+    return nb.page.locator(READOUT_SELECTOR).first.inner_text()
+
+
 def median_ms(values) -> float:
     """Median of a list of times [ms]."""
     return float(statistics.median(values))

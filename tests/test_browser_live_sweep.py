@@ -9,35 +9,16 @@ target is <= 200 ms, but wall-clock time is not asserted.
 """
 from __future__ import annotations
 
-import io
 import re
 
 import pytest
 
-from browser_harness import browser, jupyterlab, median_ms, open_notebook  # noqa: F401 (fixtures)
+from browser_harness import READOUT_SELECTOR, browser, changed_pixels, jupyterlab, median_ms, open_notebook, readout_text  # noqa: F401 (fixtures)
 
 NOTEBOOK = "12-live-sweep.ipynb"
 N_KEY_STEPS = 6
-READOUT = ".npid-readout"
 RMS_ROW = re.compile(r"RMS error \[mrad\]\s+([0-9.]+)\s+([0-9.]+)")
 RMS_U_ROW = re.compile(r"RMS command \[V\]\s+([0-9.]+)\s+([0-9.]+)")
-
-
-def _pixels(png: bytes):
-    import numpy as np
-    from PIL import Image
-
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
-
-
-def _n_changed_pixels(a: bytes, b: bytes) -> int:
-    ia, ib = _pixels(a), _pixels(b)
-    assert ia.shape == ib.shape, f"canvas size changed from {ia.shape} to {ib.shape}"
-    return int((ia != ib).any(axis=-1).sum())
-
-
-def _readout(nb) -> str:
-    return nb.page.locator(READOUT).first.inner_text()
 
 
 def _rms(text: str) -> tuple[float, float, float, float]:
@@ -58,7 +39,7 @@ def _expected(m1: float) -> tuple[float, float, float, float]:
 
 def _wait_for_m1_in_readout(nb, m1: float) -> None:
     nb.page.wait_for_function(
-        "(s) => { const r = document.querySelector('%s'); return r && r.innerText.includes(s); }" % READOUT,
+        "(s) => { const r = document.querySelector('%s'); return r && r.innerText.includes(s); }" % READOUT_SELECTOR,
         arg=f"m1 = {m1:.2f},",
     )
 
@@ -77,7 +58,7 @@ def test_live_sweep_in_browser(open_notebook, jupyterlab, record_property):
     canvas = nb.figure_canvas()
     nb.wait_for_figure(min_pixels=20000)  # the first ipympl frame has been painted
     page.wait_for_timeout(500)
-    readout0 = _readout(nb)
+    readout0 = readout_text(nb)
     assert "m1 = 5.00," in readout0 and "NPID / PID" in readout0
     _check_consistent(readout0, 5.0)
     assert page.locator(".npid-message").count() == 0 or not page.locator(".npid-message").first.is_visible()
@@ -96,12 +77,12 @@ def test_live_sweep_in_browser(open_notebook, jupyterlab, record_property):
     page.wait_for_timeout(300)  # any repaint caused by the click lands before the baseline
     times, text_times, m1 = [], [], 5.0
     for _ in range(N_KEY_STEPS):
-        times.append(nb.wait_for_canvas_change(lambda: page.keyboard.press("ArrowRight"), text_selector=READOUT))
+        times.append(nb.wait_for_canvas_change(lambda: page.keyboard.press("ArrowRight"), text_selector=READOUT_SELECTOR))
         text_times.append(nb.last_text_ms)
         m1 = round(m1 + 0.1, 1)
         _wait_for_m1_in_readout(nb, m1)
         assert float(readout_value.inner_text()) == pytest.approx(m1)
-    readout_keys = _readout(nb)
+    readout_keys = readout_text(nb)
     assert readout_keys != readout0
     _check_consistent(readout_keys, m1)
     assert _rms(readout_keys)[1] < _rms(readout0)[1], "more m1 should lower the RMS error here"
@@ -122,9 +103,9 @@ def test_live_sweep_in_browser(open_notebook, jupyterlab, record_property):
     page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-after.png"))
     page.screenshot(path=str(shots / "page.png"), full_page=False)
 
-    changed = _n_changed_pixels(before, after)
+    changed = changed_pixels(before, after)
     assert changed > 2000, f"the figure hardly changed after moving m1 ({changed} pixels)"
-    readout1 = _readout(nb)
+    readout1 = readout_text(nb)
     _check_consistent(readout1, m1_drag)
     assert nb.errors == [] and page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").count() == 0
 

@@ -7,30 +7,12 @@ a file in the temporary folder); the target is <= 200 ms, but wall-clock time is
 """
 from __future__ import annotations
 
-import io
 import re
 
-from browser_harness import browser, jupyterlab, median_ms, open_notebook  # noqa: F401 (fixtures)
+from browser_harness import browser, changed_pixels, jupyterlab, median_ms, open_notebook, readout_text  # noqa: F401 (fixtures)
 
 NOTEBOOK = "13-sector-explorer.ipynb"
 N_KEY_STEPS = 5
-
-
-def _pixels(png: bytes):
-    import numpy as np
-    from PIL import Image
-
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
-
-
-def _n_changed_pixels(a: bytes, b: bytes) -> int:
-    ia, ib = _pixels(a), _pixels(b)
-    assert ia.shape == ib.shape, f"canvas size changed from {ia.shape} to {ib.shape}"
-    return int((ia != ib).any(axis=-1).sum())
-
-
-def _readout(nb) -> str:
-    return nb.page.locator(".npid-readout").first.inner_text()
 
 
 def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
@@ -41,7 +23,7 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     canvas = nb.figure_canvas()
     nb.wait_for_figure()  # the first ipympl frame has been painted
     page.wait_for_timeout(500)
-    readout0 = _readout(nb)
+    readout0 = readout_text(nb)
     assert "time to arrive (int e = 0): 0.3242 s" in readout0
     assert "CPB = 0.5658" in readout0 and "holds" in readout0
     assert "slice int e = 0 rad s" in readout0
@@ -92,9 +74,9 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-after.png"))
     page.screenshot(path=str(shots / "page.png"), full_page=False)
 
-    changed = _n_changed_pixels(before, after)
+    changed = changed_pixels(before, after)
     assert changed > 500, f"the figure hardly changed after moving int e ({changed} pixels)"
-    readout1 = _readout(nb)
+    readout1 = readout_text(nb)
     assert readout1 != readout0
     assert re.search(r"slice int e = [0-9.]+ rad s", readout1)
 

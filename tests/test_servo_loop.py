@@ -7,7 +7,6 @@ import math
 import control
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 from npid_lib.controller import ControllerParams
 from npid_lib.design import high_gain_coefficient
@@ -15,6 +14,7 @@ from npid_lib.references import ArrayReference, Sinusoid, Step
 from npid_lib.servo import ServoParams
 from npid_lib.simulate import METRIC_KEYS, simulate, simulate_batch, steady_state_metrics
 from npid_lib.srv02b import K0_PRINTED, K1, paper_design, state_space
+from servo_reference import reference_interval
 
 KD, KP, KI = K0_PRINTED
 IDEAL = dict(friction=False, quantization=False)
@@ -98,30 +98,7 @@ def _reference_closed_loop(w, m1, duration, ts):
         u = float(np.clip((K0_PRINTED + k1 * K1) @ xe, -10, 10))
         us[k] = u
         z += ts * xe[1]
-        tt = 0.0
-        while tt < ts:
-            if v == 0.0:
-                if abs(u) <= fc:
-                    iy += y * (ts - tt)
-                    break
-                sgn = math.copysign(1.0, u)
-            else:
-                sgn = math.copysign(1.0, v)
-
-            def rhs(_t, q, sgn=sgn):
-                return [-a * q[0] + b * (u - sgn * fc), q[0], q[1]]
-
-            def zero(_t, q):
-                return q[0]
-
-            zero.terminal, zero.direction = True, -sgn
-            sol = solve_ivp(rhs, (tt, ts), [v, y, iy], method="DOP853", rtol=1e-12, atol=1e-14, events=zero)
-            v, y, iy = sol.y[:, -1]
-            if sol.status == 1:
-                tt, v = sol.t_events[0][0], 0.0
-            else:
-                tt = ts
-        x = [v, y, iy]
+        x = list(reference_interval((v, y, iy), u, ts, fc, fc, a, b))
     return ys, us
 
 

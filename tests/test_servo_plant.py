@@ -9,9 +9,9 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 from npid_lib.servo import ServoParams, open_loop_response, propagate
+from servo_reference import reference_interval
 
 S = ServoParams()
 A, B = S.a0, S.b
@@ -49,34 +49,6 @@ def test_bad_servo_params_name_the_field(field, value):
 
 
 # ----------------------------------------------------------------- exact propagation
-def _reference_interval(x, u, h, fc, fs):
-    """One held-input interval by solve_ivp with events at velocity zero (stick or reverse)."""
-    v, y, iy = x
-    t = 0.0
-    while t < h:
-        if v == 0.0:
-            if abs(u) <= fs:
-                return 0.0, y, iy + y * (h - t)
-            s = math.copysign(1.0, u)
-        else:
-            s = math.copysign(1.0, v)
-
-        def rhs(_t, z, s=s):
-            return [-A * z[0] + B * (u - s * fc), z[0], z[1]]
-
-        def zero(_t, z):
-            return z[0]
-
-        zero.terminal, zero.direction = True, -s
-        sol = solve_ivp(rhs, (t, h), [v, y, iy], method="DOP853", rtol=1e-12, atol=1e-14, events=zero)
-        v, y, iy = sol.y[:, -1]
-        if sol.status == 1:  # crossed zero: at rest, decide at the next pass of the loop
-            t, v = sol.t_events[0][0], 0.0
-        else:
-            t = h
-    return v, y, iy
-
-
 def test_open_loop_matches_solve_ivp_with_events():
     ts = 1e-3
     k = np.arange(3000)
@@ -85,7 +57,7 @@ def test_open_loop_matches_solve_ivp_with_events():
     x = (0.0, 0.0, 0.0)
     ys, vs = [0.0], [0.0]
     for uk in u:
-        x = _reference_interval(x, uk, ts, FC, FC)
+        x = reference_interval(x, uk, ts, FC, FC, A, B)
         ys.append(x[1])
         vs.append(x[0])
     assert np.max(np.abs(ours["y"] - ys)) < 1e-10  # rad

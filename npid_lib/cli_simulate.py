@@ -9,6 +9,7 @@ Sensor noise is off unless --noise or --seed N is given.
 from __future__ import annotations
 
 import argparse
+import math
 import json
 
 from . import _checks
@@ -67,24 +68,39 @@ def _validate(args: argparse.Namespace) -> None:
         raise ValueError(f"--seed: expected an integer >= 0, got {args.seed}")
     ratio = args.duration / args.ts
     if round(ratio) < 2 or abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
-        raise ValueError(f"--ts: expected a sample period dividing --duration {args.duration:g} s into whole "
-                         f"samples (at least 2), got {args.ts:g} s")
+        raise ValueError(f"--duration, --ts: expected --duration to hold a whole number (at least 2) of sample "
+                         f"periods --ts, got --duration {args.duration:g} s and --ts {args.ts:g} s")
     if args.ts > 0.1:
         raise ValueError(f"--ts: expected a sample period <= 0.1 s for a servo with poles near 24 rad/s, got {args.ts:g} s")
     if args.settle >= args.duration:
         raise ValueError(f"--settle: expected less than --duration {args.duration:g} s, got {args.settle:g} s")
+    period = 2 * math.pi / args.freq
+    if args.duration - args.settle < period:
+        raise ValueError(f"--freq: expected at least one whole reference period (2 pi / --freq = {period:.4g} s) in the "
+                         f"metrics window (--duration {args.duration:g} s minus --settle {args.settle:g} s); "
+                         f"got --freq {args.freq:g} rad/s: lengthen --duration or raise --freq")
+
+
+#: Library parameter names as the flags that set them.
+LIBRARY_TO_FLAG = {"freq": "--freq", "amplitude": "--amplitude", "m1": "--m1", "q0": "--q0",
+                   "duration": "--duration", "ts": "--ts", "delay_samples": "--delay", "seed": "--seed",
+                   "settle": "--settle"}
 
 
 def run(args: argparse.Namespace) -> int:
     _validate(args)
     from .simulate import simulate, steady_state_metrics
 
-    result = simulate(
-        freq=args.freq, amplitude=args.amplitude, duration=args.duration, m1=args.m1, q0=args.q0, ts=args.ts,
-        friction=not args.no_friction, quantization=not args.no_quantization, noise=args.noise or args.seed is not None,
-        seed=0 if args.seed is None else args.seed,
-        delay_samples=args.delay,
-    )
+    try:
+        result = simulate(
+            freq=args.freq, amplitude=args.amplitude, duration=args.duration, m1=args.m1, q0=args.q0,
+            ts=args.ts, friction=not args.no_friction, quantization=not args.no_quantization,
+            noise=args.noise or args.seed is not None, seed=0 if args.seed is None else args.seed,
+            delay_samples=args.delay,
+        )
+    except ValueError as exc:  # the library names its parameter; report the flag the user typed
+        name, _, rest = str(exc).partition(": ")
+        raise ValueError(f"{LIBRARY_TO_FLAG.get(name, name)}: {rest}") from None
     metrics = steady_state_metrics(result, settle=args.settle)
     if args.json:
         print(json.dumps(metrics, indent=2))

@@ -81,6 +81,9 @@ class NPIDDesign:
         if len(K_high) == 0:
             raise ValueError("K_high: expected at least one high-gain vector K_1, got an empty list")
         K_high = [_checks.row(f"K_high[{i}]", k, n) for i, k in enumerate(K_high)]
+        for i, k in enumerate(K_high):
+            if not np.any(k):
+                raise ValueError(f"K_high[{i}]: expected a nonzero high-gain direction, got all zeros")
         Q_L = np.eye(n) if Q_L is None else _checks.square_matrix("Q_L", Q_L, n)
         if not np.allclose(Q_L, Q_L.T, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(Q_L).max())):
             raise ValueError("Q_L: expected a symmetric matrix, got one with Q_L != Q_L^T")

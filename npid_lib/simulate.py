@@ -35,6 +35,9 @@ from .servo import FRICTION_MODELS, ServoParams, friction_levels, propagate, pro
 
 METRIC_KEYS = ("rms_error_rad", "rms_command_V", "max_command_V", "residual_rad", "high_gain_fraction")
 DEFAULT_SETTLE_S = 3.0
+#: Longest run accepted, in samples (2000 s at 1 kHz, about 0.4 GB of time series): beyond it a
+#: run would exhaust a laptop's memory rather than teach anything.
+MAX_SAMPLES = 2_000_000
 
 # rows of the kernel's output array
 _R_Y, _R_V, _R_YM, _R_VM, _R_U, _R_UA, _R_Q1, _R_Q1F, _R_K1, _R_STUCK, _R_IE = range(11)
@@ -227,7 +230,22 @@ def _n_samples(duration: float, ts: float) -> int:
     if n < 2 or abs(ratio - n) > 1e-6 * max(1.0, ratio):
         raise ValueError(f"ts: expected a sample period that divides duration = {duration:g} s into at least "
                          f"2 whole samples, got ts = {ts:g} s (duration / ts = {ratio:g})")
+    if n > MAX_SAMPLES:
+        raise ValueError(f"duration: expected at most {MAX_SAMPLES} samples ({MAX_SAMPLES * ts:g} s at ts = {ts:g} s), "
+                         f"got duration = {duration:g} s ({n} samples)")
     return n
+
+
+def _below_nyquist(name: str, freq: float, ts: float) -> None:
+    """A sinusoid at or above pi/ts cannot be represented by the sampled controller."""
+    if freq >= math.pi / ts:
+        raise ValueError(f"{name}: expected a reference frequency below the Nyquist limit pi/ts = "
+                         f"{math.pi / ts:.4g} rad/s (ts = {ts:g} s), got {freq:g} rad/s")
+
+
+def _delay_fits(delay_samples: int, n: int) -> None:
+    if delay_samples >= n:
+        raise ValueError(f"delay_samples: expected fewer delay samples than the run has ({n}), got {delay_samples}")
 
 
 def _servo_and_controller(servo, controller, m1, q0, q1_filter_tau, delay_samples, u_max, K0, K1):
@@ -349,6 +367,9 @@ def simulate(
     elif not isinstance(reference, Reference):
         raise ValueError(f"reference: expected a Reference (Sinusoid, Step, ArrayReference), got {type(reference).__name__}")
     n = _n_samples(duration, ts)
+    if getattr(reference, "freq", None):
+        _below_nyquist("freq", float(reference.freq), ts)
+    _delay_fits(controller.delay_samples, n)
     t = ts * np.arange(n)
     ydd, yd, Yd = reference.states(t)
     ny, nv = _noise(n, servo, noise, seed)
@@ -490,6 +511,8 @@ def simulate_batch(
     servo, controller = _servo_and_controller(servo, None, float(m1s[0]), float(q0s[0]), q1_filter_tau,
                                               delay_samples, u_max, K0, K1)
     n = _n_samples(duration, ts)
+    _below_nyquist("freq", float(freqs.max()), ts)
+    _delay_fits(controller.delay_samples, n)
     t = ts * np.arange(n)
     ydd = np.empty((freqs.size, n))
     yd = np.empty((freqs.size, n))

@@ -31,6 +31,7 @@ def make(**kw):
         (dict(K0=[1.0, 2.0]), r"K0: expected a single-output row of shape \(1, 3\) or length 3"),
         (dict(K_high=[]), r"K_high: expected at least one high-gain vector"),
         (dict(K_high=[[0.0, 1.0]]), r"K_high\[0\]: expected"),
+        (dict(K_high=[K1, [0.0, 0.0, 0.0]]), r"K_high\[1\]: expected a nonzero high-gain direction, got all zeros"),
         (dict(K_high=5.0), r"K_high: expected a list"),
         (dict(A=[[np.nan, 0, 0], [1, 0, 0], [0, 1, 0]]), r"A: expected finite numbers, got NaN or infinite"),
         (dict(K0=[np.inf, 33.33, 100]), r"K0: expected finite numbers"),

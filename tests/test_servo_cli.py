@@ -32,20 +32,20 @@ def test_json_output_is_the_library_metrics():
 
 
 def test_text_output_and_switches():
-    p = _run("--freq", "2", "--duration", "5", "--ts", "0.002", "--no-friction", "--no-quantization")
+    p = _run("--freq", "2", "--duration", "7", "--ts", "0.002", "--no-friction", "--no-quantization")
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
     assert [ln.split()[0] for ln in lines] == list(METRIC_KEYS)
-    want = steady_state_metrics(simulate(freq=2.0, duration=5.0, ts=0.002, friction=False, quantization=False))
+    want = steady_state_metrics(simulate(freq=2.0, duration=7.0, ts=0.002, friction=False, quantization=False))
     assert float(lines[0].split()[1]) == pytest.approx(want["rms_error_rad"], rel=1e-5)
 
 
 def test_seed_adds_seeded_noise():
-    p = _run("--freq", "2", "--m1", "1", "--duration", "5", "--seed", "7", "--json")
+    p = _run("--freq", "2", "--m1", "1", "--duration", "7", "--seed", "7", "--json")
     assert p.returncode == 0, p.stderr
-    want = steady_state_metrics(simulate(freq=2.0, m1=1.0, duration=5.0, noise=True, seed=7))
+    want = steady_state_metrics(simulate(freq=2.0, m1=1.0, duration=7.0, noise=True, seed=7))
     assert json.loads(p.stdout) == pytest.approx(want, rel=1e-12)
-    quiet = steady_state_metrics(simulate(freq=2.0, m1=1.0, duration=5.0))
+    quiet = steady_state_metrics(simulate(freq=2.0, m1=1.0, duration=7.0))
     assert json.loads(p.stdout)["rms_command_V"] != pytest.approx(quiet["rms_command_V"], rel=1e-6)
 
 
@@ -62,6 +62,11 @@ def test_seed_adds_seeded_noise():
     (("--settle", "20"), "--settle"),
     (("--seed", "-3"), "--seed"),
     (("--freq", "abc"), "--freq"),
+    (("--duration", "1e7"), "--duration"),       # more samples than simulate.MAX_SAMPLES
+    (("--duration", "1e-6"), "--duration, --ts"),
+    (("--freq", "1e6"), "--freq"),               # above the Nyquist limit pi/ts
+    (("--freq", "0.1"), "--freq"),               # no whole period in the metrics window
+    (("--delay", "100000"), "--delay"),          # longer than the run
 ])
 def test_bad_values_one_line_on_stderr_exit_2(args, flag):
     p = _run(*args)

@@ -232,3 +232,16 @@ def test_lugre_servo_in_the_loop_gives_the_same_picture():
     assert npid["rms_error_rad"] < 0.7 * pid["rms_error_rad"]
     assert npid["residual_rad"] < 0.7 * pid["residual_rad"]
     assert pid["rms_error_rad"] == pytest.approx(coulomb["rms_error_rad"], rel=0.15)
+
+
+def test_runs_that_cannot_mean_anything_are_refused():
+    from npid_lib.simulate import MAX_SAMPLES
+
+    with pytest.raises(ValueError, match=r"duration: expected at most \d+ samples"):
+        simulate(duration=(MAX_SAMPLES + 1) * 1e-3)
+    with pytest.raises(ValueError, match=r"freq: expected a reference frequency below the Nyquist limit pi/ts"):
+        simulate(freq=4000.0, duration=1.0)
+    with pytest.raises(ValueError, match=r"freq: expected a reference frequency below the Nyquist limit"):
+        simulate_batch(m1=(0.0,), freq=(1.0, 4000.0), duration=4.0)
+    with pytest.raises(ValueError, match=r"delay_samples: expected fewer delay samples than the run has \(1000\)"):
+        simulate(duration=1.0, delay_samples=1000)

@@ -163,9 +163,13 @@ class Dashboard(widgets.VBox):
             self.show_message(str(exc))
             return
         self.clear_message()
-        self.canvas.draw_idle()
+        self.draw()
         self.n_updates += 1
         self.last_update_s = time.perf_counter() - t0
+
+    def draw(self) -> None:
+        """Show the rendered figure; by default ask the browser to repaint (``draw_idle``)."""
+        self.canvas.draw_idle()
 
     def _on_change(self, change) -> None:
         self.refresh()
@@ -420,20 +424,12 @@ class LiveSweepDashboard(Dashboard):
         self.sweep_run, self.m1_curve = run, curve
         self.set_readout(self.readout_lines(run))
 
-    def refresh(self) -> None:
-        """Render the current values and draw them now (fast when only m1-dependent artists moved).
+    def draw(self) -> None:
+        """Draw now, fast when only m1-dependent artists moved (see :meth:`Dashboard.refresh`).
 
-        As :meth:`Dashboard.refresh`, an invalid setting shows its message instead of raising;
-        the figure is drawn here rather than by ``draw_idle`` so the repaint need not wait for
-        the browser to ask for it.
+        The figure is drawn here rather than left to ``draw_idle`` so the repaint need not wait
+        for the browser to ask for it.
         """
-        t0 = time.perf_counter()
-        try:
-            self.render(self.values())
-        except (ValueError, np.linalg.LinAlgError) as exc:
-            self.show_message(str(exc))
-            return
-        self.clear_message()
         # Frames are sent eagerly only once a browser view has connected (ipympl's
         # ``syncing_data_url`` is False) and has drawn a first frame it asked for itself.
         # Before a view connects, render into the Agg buffer only: ipympl 0.10 would store each
@@ -448,8 +444,6 @@ class LiveSweepDashboard(Dashboard):
                 self.canvas.draw_idle()
                 self.n_deferred_draws += 1
                 self._needs_full = True
-                self.n_updates += 1
-                self.last_update_s = time.perf_counter() - t0
                 return
             if self._needs_full:
                 self.redraw.full(connected)
@@ -461,8 +455,6 @@ class LiveSweepDashboard(Dashboard):
         finally:
             self._own_draw = False
         self._needs_full = False
-        self.n_updates += 1
-        self.last_update_s = time.perf_counter() - t0
 
     @staticmethod
     def readout_lines(run) -> list[str]:

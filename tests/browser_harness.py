@@ -425,6 +425,25 @@ def readout_text(nb: "NotebookPage") -> str:
     return nb.page.locator(READOUT_SELECTOR).first.inner_text()
 
 
+def report_timing(record_property, workdir: Path, filename: str, what: str, times, text_times, details: str) -> str:
+    """Record slider-to-repaint times (record_property, a file in ``workdir``, stdout); never asserts time.
+
+    ``what`` names the slider, ``details`` is appended to the one-line report, which is returned.
+    """
+    median = median_ms(times)
+    record_property("slider_to_redraw_ms_median", round(median, 1))
+    record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
+    record_property("slider_to_readout_ms_all", [round(t, 1) for t in text_times])
+    report = (
+        f"{what} change to repainted figure: median {median:.0f} ms over {len(times)} key steps "
+        f"({', '.join(f'{t:.0f}' for t in times)} ms; the readout text had changed after "
+        f"{', '.join(f'{t:.0f}' for t in text_times)} ms); target <= 200 ms; {details}"
+    )
+    (workdir / filename).write_text(report + "\n")
+    print(report)
+    return report
+
+
 def median_ms(values) -> float:
     """Median of a list of times [ms]."""
     return float(statistics.median(values))

@@ -13,7 +13,7 @@ import re
 
 import pytest
 
-from browser_harness import READOUT_SELECTOR, browser, changed_pixels, jupyterlab, median_ms, open_notebook, readout_text  # noqa: F401 (fixtures)
+from browser_harness import READOUT_SELECTOR, browser, changed_pixels, jupyterlab, open_notebook, readout_text, report_timing  # noqa: F401 (fixtures)
 
 NOTEBOOK = "12-live-sweep.ipynb"
 N_KEY_STEPS = 6
@@ -109,17 +109,9 @@ def test_live_sweep_in_browser(open_notebook, jupyterlab, record_property):
     _check_consistent(readout1, m1_drag)
     assert nb.errors == [] and page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").count() == 0
 
-    median = median_ms(times)
-    record_property("slider_to_redraw_ms_median", round(median, 1))
-    record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
-    record_property("slider_to_readout_ms_all", [round(t, 1) for t in text_times])
-    report = (
-        f"live sweep, m1 slider change to repainted figure: median {median:.0f} ms over {len(times)} key steps "
-        f"({', '.join(f'{t:.0f}' for t in times)} ms; the readout text had changed after "
-        f"{', '.join(f'{t:.0f}' for t in text_times)} ms); target <= 200 ms; "
+    report_timing(
+        record_property, jupyterlab.workdir, "browser-timing-live-sweep.txt", "live sweep, m1 slider", times, text_times,
         f"RMS error {_rms(readout0)[1]:.3f} mrad at m1 = 5.0, {_rms(readout_keys)[1]:.3f} at m1 = {m1:.1f}, "
         f"{_rms(readout1)[1]:.3f} at m1 = {m1_drag:.1f} (mouse drag); "
-        f"notebook opened and run in {nb.run_s:.1f} s; {changed} canvas pixels changed; screenshots in {shots}"
+        f"notebook opened and run in {nb.run_s:.1f} s; {changed} canvas pixels changed; screenshots in {shots}",
     )
-    (jupyterlab.workdir / "browser-timing-live-sweep.txt").write_text(report + "\n")
-    print(report)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-from browser_harness import browser, changed_pixels, jupyterlab, median_ms, open_notebook, readout_text  # noqa: F401 (fixtures)
+from browser_harness import browser, changed_pixels, jupyterlab, open_notebook, readout_text, report_timing  # noqa: F401 (fixtures)
 
 NOTEBOOK = "13-sector-explorer.ipynb"
 N_KEY_STEPS = 5
@@ -80,17 +80,8 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     assert readout1 != readout0
     assert re.search(r"slice int e = [0-9.]+ rad s", readout1)
 
-    median = median_ms(times)
-    record_property("slider_to_redraw_ms_median", round(median, 1))
-    record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
-    record_property("slider_to_readout_ms_all", [round(t, 1) for t in text_times])
-    report = (
-        f"sector explorer, slider change to repainted figure: median {median:.0f} ms over "
-        f"{len(times)} key steps ({', '.join(f'{t:.0f}' for t in times)} ms; the readout text had "
-        f"changed after {', '.join(f'{t:.0f}' for t in text_times)} ms); "
-        f"target <= 200 ms; mouse drag to int e = {value_drag:.3g} rad s; "
-        f"notebook opened and run in {nb.run_s:.1f} s; {changed} canvas pixels changed; "
-        f"screenshots in {shots}"
+    report_timing(
+        record_property, jupyterlab.workdir, "browser-timing.txt", "sector explorer, int e slider", times, text_times,
+        f"mouse drag to int e = {value_drag:.3g} rad s; notebook opened and run in {nb.run_s:.1f} s; "
+        f"{changed} canvas pixels changed; screenshots in {shots}",
     )
-    (jupyterlab.workdir / "browser-timing.txt").write_text(report + "\n")
-    print(report)

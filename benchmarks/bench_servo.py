@@ -18,9 +18,9 @@ import time
 import control
 import numpy as np
 
-from npid_lib.controller import ControllerParams
-from npid_lib.simulate import simulate, simulate_batch
-from npid_lib.srv02b import state_space
+from npid_lib.servo.controller import ControllerParams
+from npid_lib.servo.loop import simulate, simulate_batch
+from npid_lib.paper.srv02b import state_space
 
 
 def median_time(fn, repeat: int) -> float:

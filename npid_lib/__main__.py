@@ -1,4 +1,4 @@
 """``python -m npid_lib``: see :mod:`npid_lib.cli`."""
-from .cli import main
+from .cli.main import main
 
 raise SystemExit(main())

@@ -29,7 +29,7 @@ from typing import Callable, TextIO
 
 import numpy as np
 
-from . import experiments as ex
+from .experiments import section6 as ex
 
 #: Salt for SVG element ids, so that SVG files do not change between runs.
 SVG_HASHSALT = "npid-notebooks"
@@ -161,7 +161,7 @@ def _figure(figsize):
 
 # ===================================================================== the steps
 def _figure4_step(out: Path, store: dict) -> list[Path]:
-    from . import plots_experiments as pe
+    from .plots import experiments as pe
 
     runs = ex.figure4_runs()
     fig = _figure((8.0, 8.2))
@@ -201,7 +201,7 @@ def _figure5_step(out: Path, store: dict) -> list[Path]:
 
 def _plot_sweep_step(number: int) -> Callable:
     def step(out: Path, store: dict) -> list[Path]:
-        from . import plots_experiments as pe
+        from .plots import experiments as pe
 
         sweep = store["sweep"] if "sweep" in store else ex.figure5_sweep()
         if number == 5:
@@ -218,8 +218,8 @@ def _plot_sweep_step(number: int) -> Callable:
 
 
 def _figure8_step(out: Path, store: dict) -> list[Path]:
-    from . import plots
-    from .srv02b import paper_design
+    from .plots import sectors as plots
+    from .theory.design import paper_design
 
     fig = _figure((7.6, 4.6))
     ax = fig.add_subplot()
@@ -230,7 +230,7 @@ def _figure8_step(out: Path, store: dict) -> list[Path]:
 
 
 def _table2_step(out: Path, store: dict) -> list[Path]:
-    from . import plots_experiments as pe
+    from .plots import experiments as pe
 
     t2 = ex.table2()
     data = {"m1": t2.m1, "residual_rad": t2.residual_rad, "paper_residual_rad": t2.paper_residual_rad,
@@ -248,7 +248,7 @@ def _table2_step(out: Path, store: dict) -> list[Path]:
 
 
 def _residual_maps_step(out: Path, store: dict) -> list[Path]:
-    from . import plots_experiments as pe
+    from .plots import experiments as pe
 
     files = []
     for name, rmap in (("table2_frequency", ex.table2_frequency_dependence()),

@@ -30,7 +30,7 @@ def _rms(text: str) -> tuple[float, float, float, float]:
 
 def _expected(m1: float) -> tuple[float, float, float, float]:
     """The same numbers for the notebook's default setting at ``m1``, simulated here."""
-    from npid_lib.live_sweep import LiveSweep, SweepSetting
+    from npid_lib.experiments.live_sweep import LiveSweep, SweepSetting
 
     run = LiveSweep().run(SweepSetting(m1=m1))
     return (1e3 * run.pid_metrics["rms_error_rad"], 1e3 * run.metrics["rms_error_rad"],

@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from npid_lib import paper
+from npid_lib.paper import published as paper
 
 
 def run(*args, **kw):

@@ -6,20 +6,22 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from npid_lib import paper, srv02b
-from npid_lib.design import NPIDDesign, high_gain_coefficient
+from npid_lib.theory.design import paper_design
+from npid_lib.paper import published as paper
+from npid_lib.paper import srv02b
+from npid_lib.theory.design import NPIDDesign, high_gain_coefficient
 
 
 @pytest.fixture(scope="module")
 def printed():
     """The design with K0 as printed in Section 6."""
-    return srv02b.paper_design()
+    return paper_design()
 
 
 @pytest.fixture(scope="module")
 def exact():
     """The design with K0 exact: PID with a double zero at s = -6 (kd = 25/9, kp = 100/3, ki = 100)."""
-    return srv02b.paper_design(K0=srv02b.K0_EXACT)
+    return paper_design(K0=srv02b.K0_EXACT)
 
 
 # ------------------------------------------------------------------ K0 and the poles
@@ -228,7 +230,7 @@ def test_second_order_plant_with_two_high_gain_terms():
 def test_from_statespace_matches_matrices():
     sys = srv02b.state_space()
     d = NPIDDesign.from_statespace(sys, srv02b.K0_PRINTED, [srv02b.K1])
-    np.testing.assert_allclose(d.P, srv02b.paper_design().P)
+    np.testing.assert_allclose(d.P, paper_design().P)
 
 
 def test_time_to_arrive_general_quadratic():

@@ -3,8 +3,8 @@ import control
 import numpy as np
 import pytest
 
-from npid_lib import srv02b
-from npid_lib.design import NPIDDesign, high_gain_coefficient
+from npid_lib.paper import srv02b
+from npid_lib.theory.design import NPIDDesign, high_gain_coefficient
 
 A, B, C = srv02b.state_matrices()
 K0, K1 = srv02b.K0_PRINTED, srv02b.K1

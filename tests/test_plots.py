@@ -12,13 +12,16 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.image import AxesImage  # noqa: E402
 
-from npid_lib import plots, sectors, srv02b  # noqa: E402
-from npid_lib.design import NPIDDesign  # noqa: E402
+from npid_lib.theory.design import paper_design
+from npid_lib.plots import sectors as plots  # noqa: E402
+from npid_lib.theory import sectors  # noqa: E402
+from npid_lib.paper import srv02b  # noqa: E402
+from npid_lib.theory.design import NPIDDesign  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def design():
-    return srv02b.paper_design()
+    return paper_design()
 
 
 @pytest.fixture(autouse=True)

@@ -11,8 +11,8 @@ import scipy.signal
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from npid_lib import regulator
-from npid_lib.design import NPIDDesign
+from npid_lib.theory import regulator
+from npid_lib.theory.design import NPIDDesign
 
 SETTINGS = dict(derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -3,7 +3,10 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from npid_lib import phase_rule, regulator, srv02b
+from npid_lib.theory.design import paper_design
+from npid_lib.theory import phase_rule
+from npid_lib.theory import regulator
+from npid_lib.paper import srv02b
 
 X0 = np.array([0.0, 0.5, 0.0])  # 0.5 rad position error, at rest, no integral
 V_TOL = 1e-9  # largest allowed step increase of V relative to max V (integrator tolerance 1e-10)
@@ -11,7 +14,7 @@ V_TOL = 1e-9  # largest allowed step increase of V relative to max V (integrator
 
 @pytest.fixture(scope="module")
 def design():
-    return srv02b.paper_design()
+    return paper_design()
 
 
 @pytest.mark.parametrize("q0", [None, 0.006])

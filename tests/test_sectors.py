@@ -6,13 +6,16 @@ import math
 import numpy as np
 import pytest
 
-from npid_lib import paper, sectors, srv02b
-from npid_lib.design import NPIDDesign
+from npid_lib.theory.design import paper_design
+from npid_lib.paper import published as paper
+from npid_lib.theory import sectors
+from npid_lib.paper import srv02b
+from npid_lib.theory.design import NPIDDesign
 
 
 @pytest.fixture(scope="module")
 def design():
-    return srv02b.paper_design()
+    return paper_design()
 
 
 def _design(q_diag, k1):
@@ -95,7 +98,7 @@ def test_mask_uses_the_designs_state_indices():
     A, B, C = srv02b.state_matrices()
     perm = [1, 0, 2]
     Pm = np.eye(3)[perm]
-    d0 = srv02b.paper_design()
+    d0 = paper_design()
     d1 = NPIDDesign(Pm @ A @ Pm.T, Pm @ B, C @ Pm.T, srv02b.K0_PRINTED[perm], [srv02b.K1[perm]],
                     velocity_index=1, position_index=0)
     s0 = sectors.sector_slice(d0, 2.0, num=31)

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from npid_lib.simulate import METRIC_KEYS, simulate, steady_state_metrics
+from npid_lib.servo.loop import METRIC_KEYS, simulate, steady_state_metrics
 
 
 def _run(*args: str) -> subprocess.CompletedProcess:
@@ -16,7 +16,8 @@ def _run(*args: str) -> subprocess.CompletedProcess:
 
 
 def test_cli_constants_match_the_library():
-    from npid_lib import cli_simulate, simulate as sim
+    from npid_lib.cli import simulate as cli_simulate
+    from npid_lib.servo import loop as sim
 
     assert cli_simulate.METRIC_KEYS == sim.METRIC_KEYS
     assert cli_simulate.DEFAULT_SETTLE_S == sim.DEFAULT_SETTLE_S

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from npid_lib.servo import ServoParams, open_loop_response, propagate
+from npid_lib.servo.plant import ServoParams, open_loop_response, propagate
 from servo_reference import reference_interval
 
 S = ServoParams()

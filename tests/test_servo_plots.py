@@ -7,9 +7,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from npid_lib import plots_servo  # noqa: E402
-from npid_lib.servo import ServoParams, open_loop_response  # noqa: E402
-from npid_lib.simulate import simulate  # noqa: E402
+from npid_lib.plots import servo as plots_servo  # noqa: E402
+from npid_lib.servo.plant import ServoParams, open_loop_response  # noqa: E402
+from npid_lib.servo.loop import simulate  # noqa: E402
 
 
 def test_plot_helpers_return_artists_and_restore_rcparams():

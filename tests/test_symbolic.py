@@ -5,8 +5,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from npid_lib import srv02b, symbolic, symbolic_servo as ss, symbolic_theorems as st
-from npid_lib.design import NPIDDesign
+from npid_lib.theory.design import paper_design
+from npid_lib.paper import srv02b
+from npid_lib.symbolic import algebra as symbolic
+from npid_lib.symbolic import servo as ss
+from npid_lib.symbolic import theorems as st
+from npid_lib.theory.design import NPIDDesign
 
 
 # ---------------------------------------------------------------- Theorem 1
@@ -94,7 +98,7 @@ def test_proposition3_decomposition(n):
 
 # ---------------------------------------------------------------- exact Lyapunov solve
 def test_lyapunov_exact_matches_scipy_on_servo():
-    d = srv02b.paper_design()
+    d = paper_design()
     P = symbolic.lyapunov_exact(d.A_L, np.eye(3))
     A_L = symbolic.to_rational(d.A_L)
     assert A_L.T * P + P * A_L + sp.eye(3) == sp.zeros(3, 3)  # exact residual
@@ -234,7 +238,7 @@ def test_symbol_helpers_validate():
 
 
 def test_sinusoid_bounds_for_the_paper_design():
-    d = srv02b.paper_design()
+    d = paper_design()
     xi_bar, x_bar, ultimate = ss.sinusoid_bounds(d, 0.2, 1.0)
     assert xi_bar == pytest.approx(0.2 * np.hypot(1.0, srv02b.A0), rel=1e-12)
     lam_P = np.linalg.eigvalsh(d.P)

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from npid_lib import widgets  # noqa: E402
+from npid_lib.widgets import dashboards as widgets  # noqa: E402
 
 
 @pytest.fixture

@@ -16,8 +16,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from npid_lib import live_sweep, plots_live_sweep, widgets  # noqa: E402
-from npid_lib.simulate import simulate, simulate_batch, steady_state_metrics  # noqa: E402
+from npid_lib.experiments import live_sweep  # noqa: E402
+from npid_lib.plots import live_sweep as plots_live_sweep  # noqa: E402
+from npid_lib.widgets import dashboards as widgets  # noqa: E402
+from npid_lib.servo.loop import simulate, simulate_batch, steady_state_metrics  # noqa: E402
 
 
 @pytest.fixture

@@ -12,7 +12,7 @@ import argparse
 import math
 import json
 
-from . import _checks
+from .. import _checks
 
 # Kept here (equal to npid_lib.simulate's, which a test checks) so that building the command
 # line does not import the compiled simulator: other commands start without loading numba.
@@ -89,7 +89,7 @@ LIBRARY_TO_FLAG = {"freq": "--freq", "amplitude": "--amplitude", "m1": "--m1", "
 
 def run(args: argparse.Namespace) -> int:
     _validate(args)
-    from .simulate import simulate, steady_state_metrics
+    from ..servo.loop import simulate, steady_state_metrics
 
     try:
         result = simulate(

@@ -129,24 +129,3 @@ def state_space(a0: float = A0, b: float = B_PRINTED):
 
     A, B, C = state_matrices(a0, b)
     return control.ss(A, B, C, 0.0, inputs=["V"], outputs=["theta"], states=list(STATE_NAMES))
-
-
-def paper_design(K0=K0_PRINTED, K_high=(K1,), Q_L=None):
-    """The NPID design of Section 6 as an ``NPIDDesign``.
-
-    Parameters
-    ----------
-    K0 : array_like, optional
-        Low-gain PID [kd, kp, ki]; default the printed [2.778, 33.33, 100].
-    K_high : sequence of array_like, optional
-        High-gain directions; default (K1,) = ([0, 33.33, 0],).
-    Q_L : (3, 3) array_like, optional
-        Eqn (13)'s Q_L; default the identity, as in Section 6.
-    """
-    from .design import NPIDDesign
-
-    A, B, C = state_matrices()
-    return NPIDDesign(A, B, C, K0, list(K_high), _Q_L_PAPER if Q_L is None else Q_L)
-
-
-_Q_L_PAPER = Q_L

@@ -1,6 +1,6 @@
 """Command line: ``python -m npid_lib <command> ...``.
 
-Each command lives in its own module ``npid_lib.cli_<name>`` that defines
+Each command lives in its own module ``npid_lib.cli.<name>`` that defines
 
 * ``add_parser(subparsers)`` adding its ``argparse`` sub-parser, and
 * ``run(args) -> int`` doing the work (printing to stdout).
@@ -17,9 +17,9 @@ import sys
 
 #: Command modules, in the order ``--help`` lists them.
 COMMAND_MODULES = [
-    "npid_lib.cli_design",
-    "npid_lib.cli_simulate",
-    "npid_lib.cli_reproduce",
+    "npid_lib.cli.design",
+    "npid_lib.cli.simulate",
+    "npid_lib.cli.reproduce",
 ]
 
 

@@ -34,9 +34,9 @@ from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
-from . import _checks
-from .experiments import DURATION_S, FIGURE4_M1, SETTLE_S, chatter_index
-from .simulate import SimResult, simulate, simulate_batch, steady_state_metrics, window_start
+from .. import _checks
+from .section6 import DURATION_S, FIGURE4_M1, SETTLE_S, chatter_index
+from ..servo.loop import SimResult, simulate, simulate_batch, steady_state_metrics, window_start
 
 #: m1 values of the RMS-error-versus-m1 curve (the m1 slider's range, 0 to 10) [1].
 M1_GRID = tuple(float(m) for m in np.linspace(0.0, 10.0, 21))

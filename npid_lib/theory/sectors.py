@@ -44,7 +44,7 @@ from typing import Sequence
 
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from .design import NPIDDesign, SectorLine
 
 #: Default window of the (e, edot) slice: the experiments' 0.2 rad amplitude fits inside [rad].

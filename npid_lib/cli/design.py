@@ -13,7 +13,7 @@ import json
 
 import numpy as np
 
-from .design import NPIDDesign
+from ..theory.design import NPIDDesign
 
 REQUIRED_KEYS = ("A", "B", "C", "K0", "K_high")
 OPTIONAL_KEYS = ("Q_L", "velocity_index", "position_index")
@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
         d = load_plant(args.plant)
         title = f"NPID design for {args.plant}"
     else:
-        from .srv02b import paper_design
+        from ..theory.design import paper_design
 
         d = paper_design()
         title = "NPID design for the SRV-02B servo (Section 6: K0 = [2.778, 33.33, 100], K1 = [0, 33.33, 0], Q_L = I)"

@@ -15,7 +15,7 @@ from typing import Any
 
 import sympy as sp
 
-from .symbolic import _dimension, is_identity, matrix, symmetric_matrix
+from .algebra import _dimension, is_identity, matrix, symmetric_matrix
 
 
 @dataclass(frozen=True)

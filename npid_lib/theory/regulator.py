@@ -31,7 +31,7 @@ from typing import Callable, Optional
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import _checks
+from .. import _checks
 from .design import NPIDDesign
 
 RULES = ("switch", "reversed", "always", "off")

@@ -27,8 +27,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .live_sweep import M1_RANGE, M1Curve, SweepRun
-from .plots import style_context
+from ..experiments.live_sweep import M1_RANGE, M1Curve, SweepRun
+from .sectors import style_context
 
 PID_COLOR = "#8c8c8c"
 NPID_COLOR = "#1f77b4"

@@ -21,8 +21,8 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from . import _checks
-from .symbolic import lyapunov_exact
+from .. import _checks
+from .algebra import lyapunov_exact
 
 #: Symbols of the servo closed forms (all positive): a0 [1/s], b0 [rad/(V s)], b = a0 b0
 #: [rad/(V s^2)], kd [V s/rad], kp [V/rad], ki [V/(rad s)].

@@ -20,7 +20,8 @@ from typing import Sequence
 import numpy as np
 import scipy.linalg
 
-from . import _checks
+from .. import _checks
+from ..paper import srv02b
 
 
 @dataclass(frozen=True)
@@ -263,6 +264,22 @@ class NPIDDesign:
             f"NPIDDesign(n={self.n}, poles={_fmt_poles(self.closed_loop_poles)}, "
             f"high-gain terms={len(self.K_high)}, CPB={self.cpb:.4g})"
         )
+
+
+def paper_design(K0=srv02b.K0_PRINTED, K_high=(srv02b.K1,), Q_L=None) -> NPIDDesign:
+    """The NPID design of Section 6 for the SRV-02B of Eqn (33).
+
+    Parameters
+    ----------
+    K0 : array_like, optional
+        Low-gain PID [kd, kp, ki] [V s/rad, V/rad, V/(rad s)]; default the printed [2.778, 33.33, 100].
+    K_high : sequence of array_like, optional
+        High-gain directions; default (K1,) = ([0, 33.33, 0],).
+    Q_L : (3, 3) array_like, optional
+        Eqn (13)'s Q_L; default the identity, as in Section 6.
+    """
+    A, B, C = srv02b.state_matrices()
+    return NPIDDesign(A, B, C, K0, list(K_high), srv02b.Q_L if Q_L is None else Q_L)
 
 
 def high_gain_coefficient(q1, m1: float, q0: float) -> np.ndarray:

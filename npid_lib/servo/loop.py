@@ -28,10 +28,10 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from . import _checks
+from .. import _checks
 from .controller import ControllerParams, control_law
-from .references import Reference, Sinusoid
-from .servo import FRICTION_MODELS, ServoParams, friction_levels, propagate, propagate_smooth
+from ..theory.references import Reference, Sinusoid
+from .plant import FRICTION_MODELS, ServoParams, friction_levels, propagate, propagate_smooth
 
 METRIC_KEYS = ("rms_error_rad", "rms_command_V", "max_command_V", "residual_rad", "high_gain_fraction")
 DEFAULT_SETTLE_S = 3.0

@@ -26,8 +26,9 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import plots, sectors
-from .design import NPIDDesign
+from ..plots import sectors as plots
+from ..theory import sectors
+from ..theory.design import NPIDDesign
 
 _FIGURE_NUMBERS = itertools.count(1000)
 
@@ -312,7 +313,7 @@ def sector_explorer(
         An ipywidgets VBox; display it (last expression of a cell).
     """
     if design is None:
-        from .srv02b import paper_design
+        from ..theory.design import paper_design
 
         design = paper_design()
     return SectorExplorer(design, tuple(e_range), tuple(edot_range), num, n_samples, seed)
@@ -321,7 +322,7 @@ def sector_explorer(
 # ============================================================================ live sweep (notebook 12)
 from dataclasses import fields as _fields  # noqa: E402
 
-from . import live_sweep as live_sweep_maths  # noqa: E402
+from ..experiments import live_sweep as live_sweep_maths  # noqa: E402
 
 def _number_box(description: str, value: float, tooltip: str):
     """A float text box styled like the dashboards' sliders (changes apply on Enter or leaving the box)."""
@@ -358,7 +359,7 @@ class LiveSweepDashboard(Dashboard):
     """
 
     def __init__(self, setting: "live_sweep_maths.SweepSetting", model: "live_sweep_maths.LiveSweep"):
-        from . import plots_live_sweep
+        from ..plots import live_sweep as plots_live_sweep
 
         s = setting
         q0_lo, q0_hi = live_sweep_maths.Q0_LOG10_RANGE

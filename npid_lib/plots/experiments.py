@@ -10,8 +10,8 @@ from __future__ import annotations
 import matplotlib as mpl
 import numpy as np
 
-from . import paper
-from .experiments import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S, Figure4Runs, Figure5Sweep, chatter_index
+from ..paper import published as paper
+from ..experiments.section6 import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S, Figure4Runs, Figure5Sweep, chatter_index
 
 #: rcParams of the experiment figures (applied only inside the helpers).
 STYLE = {"axes.grid": True, "grid.alpha": 0.3, "axes.titlesize": 10.5, "axes.labelsize": 9.5,

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import _checks
+from .. import _checks
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,8 @@ from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from . import sectors
-from .design import NPIDDesign, SectorLine
+from ..theory import sectors
+from ..theory.design import NPIDDesign, SectorLine
 
 #: rcParams of the suite's figures (applied only inside ``style_context``).
 STYLE = {

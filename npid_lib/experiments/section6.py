@@ -33,9 +33,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _checks, paper
-from .servo import ServoParams
-from .simulate import SimResult, simulate, simulate_batch, steady_state_metrics, window_start
+from .. import _checks
+from ..paper import published as paper
+from ..servo.plant import ServoParams
+from ..servo.loop import SimResult, simulate, simulate_batch, steady_state_metrics, window_start
 
 #: m1 values of Figures 5-7 and Table 2 (m1 = 0 is the linear PID).
 M1_VALUES = tuple(float(m) for m in paper.FIGURE5_M1)

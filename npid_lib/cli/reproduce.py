@@ -23,7 +23,7 @@ def add_parser(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     import matplotlib
 
-    from .reproduce import check_out_dir, reproduce
+    from ..reproduce import check_out_dir, reproduce
 
     check_out_dir(args.out)  # bad --out is reported before any work is done
     # Figures are drawn on Figure objects with the Agg canvas; the pyplot backend of the

@@ -58,8 +58,8 @@ from dataclasses import dataclass, fields
 import numba
 import numpy as np
 
-from . import _checks
-from .srv02b import A0, B_PRINTED, TABLE1, U_MAX
+from .. import _checks
+from ..paper.srv02b import A0, B_PRINTED, TABLE1, U_MAX
 
 FRICTION_CONVERSIONS = ("motor", "inertia")
 FRICTION_MODELS = ("coulomb", "tanh", "lugre")

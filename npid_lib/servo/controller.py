@@ -30,13 +30,13 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from . import _checks
-from .srv02b import K0_PRINTED, K1 as K1_PAPER
+from .. import _checks
+from ..paper.srv02b import K0_PRINTED, K1 as K1_PAPER
 
 
 @functools.lru_cache(maxsize=1)
 def _paper_Q_k1() -> tuple:
-    from .srv02b import paper_design
+    from ..theory.design import paper_design
 
     return tuple(map(tuple, paper_design().Q_k[0]))
 

@@ -87,10 +87,24 @@ def positive(name: str, value: Any) -> float:
     return x
 
 
+def is_integer(value: Any) -> bool:
+    """True for a Python or NumPy integer; False for bool (True is not a count) and for floats."""
+    return not isinstance(value, (bool, np.bool_)) and isinstance(value, (int, np.integer))
+
+
+def integer(name: str, value: Any, minimum: int | None = None, expected: str | None = None) -> int:
+    """An integer (not a bool, not a float), at least ``minimum`` when given.
+
+    ``expected`` replaces the default wording of the message ("an integer >= minimum").
+    """
+    if not is_integer(value) or (minimum is not None and value < minimum):
+        what = expected or ("an integer" + ("" if minimum is None else f" >= {minimum}"))
+        raise ValueError(f"{name}: expected {what}, got {value!r}")
+    return int(value)
+
+
 def index(name: str, value: Any, n: int) -> int:
     """A state index 0 <= i < n."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    if not is_integer(value) or not 0 <= int(value) < n:
         raise ValueError(f"{name}: expected an integer state index in 0..{n - 1}, got {value!r}")
-    if not 0 <= int(value) < n:
-        raise ValueError(f"{name}: expected an integer state index in 0..{n - 1}, got {value}")
     return int(value)

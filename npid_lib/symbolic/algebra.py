@@ -2,8 +2,8 @@
 exact rational conversion and the exact Lyapunov solve of Eqn (13).
 
 The derivations themselves (Theorems 1 and 2, Eqn 27, Eqn 28, Proposition 3) are in
-:mod:`npid_lib.symbolic_theorems`; the closed forms for the SRV-02B servo (P, C P B, the time to
-arrive of Figure 8, xi for a sinusoid) are in :mod:`npid_lib.symbolic_servo`.
+:mod:`npid_lib.symbolic.theorems`; the closed forms for the SRV-02B servo (P, C P B, the time to
+arrive of Figure 8, xi for a sinusoid) are in :mod:`npid_lib.symbolic.servo`.
 
 Notes on speed: solving A_L' P + P A_L = -Q_L for a 3 x 3 system with symbolic entries takes a
 fraction of a second with ``linsolve`` on the n(n+1)/2 unknowns of the symmetric P (the
@@ -19,6 +19,8 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from .. import _checks
+
 
 def matrix(name: str, rows: int, cols: int, **assumptions: Any) -> sp.Matrix:
     """A rows x cols matrix of independent symbols ``name_ij`` (1-based indices, as in print).
@@ -32,7 +34,7 @@ def matrix(name: str, rows: int, cols: int, **assumptions: Any) -> sp.Matrix:
     **assumptions
         sympy assumptions for every entry (e.g. ``real=True``).
     """
-    rows, cols = _dimension("rows", rows), _dimension("cols", cols)
+    rows, cols = dimension("rows", rows), dimension("cols", cols)
     if rows == 1 or cols == 1:
         syms = [sp.Symbol(f"{name}_{i + 1}", **assumptions) for i in range(rows * cols)]
         return sp.Matrix(rows, cols, syms)
@@ -41,7 +43,7 @@ def matrix(name: str, rows: int, cols: int, **assumptions: Any) -> sp.Matrix:
 
 def symmetric_matrix(name: str, n: int, **assumptions: Any) -> sp.Matrix:
     """An n x n symmetric matrix of symbols: entry (i, j) and (j, i) are the same ``name_ij``, i <= j."""
-    n = _dimension("n", n)
+    n = dimension("n", n)
 
     def entry(i: int, j: int) -> sp.Symbol:
         i, j = min(i, j), max(i, j)
@@ -215,8 +217,10 @@ def _as_sympy_matrix(name: str, value: Any) -> sp.Matrix:
     return out.applyfunc(sp.sympify)
 
 
-def _dimension(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name}: expected an integer >= 1, got {value!r}")
-    return int(value)
+def dimension(name: str, value: Any) -> int:
+    """A matrix size or a count of terms: an integer >= 1 (not a bool, not a float).
+
+    Raises ``ValueError`` naming the parameter, e.g. "rows: expected an integer >= 1, got 0".
+    """
+    return _checks.integer(name, value, minimum=1)
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import sympy as sp
 
-from .algebra import _dimension, is_identity, matrix, symmetric_matrix
+from .algebra import dimension, is_identity, matrix, symmetric_matrix
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ def theorem1_general(n_high: int = 1) -> Theorem1:
     n_high : int
         Number of high-gain terms K_1, K_2, ... in Eqn (6).
     """
-    n_high = _dimension("n_high", n_high)
+    n_high = dimension("n_high", n_high)
     n = sp.Symbol("n", integer=True, positive=True)
     A, P = sp.MatrixSymbol("A", n, n), sp.MatrixSymbol("P", n, n)
     B, x = sp.MatrixSymbol("B", n, 1), sp.MatrixSymbol("x", n, 1)
@@ -71,8 +71,8 @@ def theorem1_general(n_high: int = 1) -> Theorem1:
 
 def theorem1_explicit(n: int, n_high: int = 1) -> Theorem1:
     """Theorem 1 with explicit n x n symbol matrices and a symmetric P (e.g. n = 2 or 3)."""
-    n = _dimension("n", n)
-    n_high = _dimension("n_high", n_high)
+    n = dimension("n", n)
+    n_high = dimension("n_high", n_high)
     A = matrix("a", n, n, real=True)
     B = matrix("b", n, 1, real=True)
     K0 = matrix("kappa0", 1, n, real=True)
@@ -154,7 +154,7 @@ def theorem2_general() -> Theorem2:
 
 def theorem2_explicit(n: int) -> Theorem2:
     """Theorem 2 with explicit n x n symbol matrices and a symmetric P; Eqn (25) exactly."""
-    n = _dimension("n", n)
+    n = dimension("n", n)
     A = matrix("a", n, n, real=True)
     B = matrix("b", n, 1, real=True)
     K = matrix("kappa", 1, n, real=True)
@@ -240,7 +240,7 @@ def integral_augmentation(m: int, n_c: int = 1) -> Augmentation:
     xi = [x_pd' - A x_pd - A_pc x_cd ; B_c u_d]: x_cd leaves xi exactly when A_pc = 0 and
     B_c = 0 (footnote 1), whatever x_cd does. With A_cp = C, A_cc = 0 it is x_cd = int y_d.
     """
-    m, n_c = _dimension("m", m), _dimension("n_c", n_c)
+    m, n_c = dimension("m", m), dimension("n_c", n_c)
     A_p = matrix("a", m, m, real=True)
     B_p = matrix("b", m, 1, real=True)
     C_p = matrix("c", 1, m, real=True)
@@ -285,7 +285,7 @@ class Prop3:
 
 def proposition3(n: int) -> Prop3:
     """Eqns (29)-(30) with explicit n-state symbols, symmetric P and K_i = C."""
-    n = _dimension("n", n)
+    n = dimension("n", n)
     B = matrix("b", n, 1, real=True)
     C = matrix("c", 1, n, real=True)
     P = symmetric_matrix("p", n, real=True)

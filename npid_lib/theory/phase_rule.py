@@ -106,8 +106,7 @@ def simulate_phase_rule(
     if e0 == 0 and edot0 == 0:
         raise ValueError("e0, edot0: expected a nonzero initial condition, got the rest state 0, 0")
     t_end = _checks.positive("t_end", t_end)
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise ValueError(f"n_points: expected an integer >= 2, got {n_points!r}")
+    n_points = _checks.integer("n_points", n_points, minimum=2)
 
     def stiffness(away: bool) -> float:
         stiff = away != reversed_rule

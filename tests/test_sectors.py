@@ -8,7 +8,7 @@ import pytest
 
 from npid_lib.theory.design import paper_design
 from npid_lib.paper import published as paper
-from npid_lib.theory import sectors
+from npid_lib.theory import sector_fraction, sectors
 from npid_lib.paper import srv02b
 from npid_lib.theory.design import NPIDDesign
 
@@ -139,10 +139,10 @@ def test_line_in_window():
 
 # ----------------------------------------------------------------------------- fractions
 def test_fraction_paper_three_methods_agree(design):
-    exact = sectors.fraction_exact(design)
-    mc = sectors.fraction_monte_carlo(design)
-    quad = sectors.fraction_quadrature(design)
-    assert mc.n_points == sectors.MC_SAMPLES and mc.stderr == pytest.approx(
+    exact = sector_fraction.fraction_exact(design)
+    mc = sector_fraction.fraction_monte_carlo(design)
+    quad = sector_fraction.fraction_quadrature(design)
+    assert mc.n_points == sector_fraction.MC_SAMPLES and mc.stderr == pytest.approx(
         math.sqrt(mc.value * (1 - mc.value) / mc.n_points)
     )
     assert abs(mc.value - exact.value) < 4 * mc.stderr
@@ -155,44 +155,44 @@ def test_fraction_paper_three_methods_agree(design):
 @pytest.mark.parametrize("q_diag,k1", OTHER_DESIGNS)
 def test_fraction_methods_agree_on_other_designs(q_diag, k1):
     d = _design(q_diag, k1)
-    exact = sectors.fraction_exact(d).value
-    mc = sectors.fraction_monte_carlo(d, n_samples=50_000, seed=3)
+    exact = sector_fraction.fraction_exact(d).value
+    mc = sector_fraction.fraction_monte_carlo(d, n_samples=50_000, seed=3)
     assert abs(mc.value - exact) < 4 * max(mc.stderr, 1e-4)
-    assert sectors.fraction_quadrature(d).value == pytest.approx(exact, abs=2e-5)
+    assert sector_fraction.fraction_quadrature(d).value == pytest.approx(exact, abs=2e-5)
 
 
 def test_fraction_above_half_iff_K1_PB_positive():
     for q_diag, k1 in OTHER_DESIGNS:
         d = _design(q_diag, k1)
-        above = sectors.fraction_exact(d).value > 0.5
+        above = sector_fraction.fraction_exact(d).value > 0.5
         assert above == ((d.K_high[0] @ d.P @ d.B).item() > 0)
 
 
 def test_fraction_in_the_slice_plane(design):
     idx = (design.velocity_index, design.position_index)
-    exact = sectors.fraction_exact(design, indices=idx).value
+    exact = sector_fraction.fraction_exact(design, indices=idx).value
     # in the plane: 1 - angle/pi with the two vectors restricted to (edot, e)
     u = (design.P @ design.B).ravel()[list(idx)]
     v = design.K_high[0].ravel()[list(idx)]
     assert exact == pytest.approx(1 - math.acos(u @ v / np.linalg.norm(u) / np.linalg.norm(v)) / math.pi)
-    assert sectors.fraction_quadrature(design, indices=idx).value == pytest.approx(exact, abs=1e-12)
-    mc = sectors.fraction_monte_carlo(design, indices=idx)
+    assert sector_fraction.fraction_quadrature(design, indices=idx).value == pytest.approx(exact, abs=1e-12)
+    mc = sector_fraction.fraction_monte_carlo(design, indices=idx)
     assert abs(mc.value - exact) < 4 * mc.stderr
 
 
 def test_fraction_depends_on_state_units(design):
     """Measuring int e in other units changes the share of directions (not the set)."""
-    base = sectors.fraction_exact(design).value
-    scaled = sectors.fraction_exact(design, scale=[1, 1, 100]).value
+    base = sector_fraction.fraction_exact(design).value
+    scaled = sector_fraction.fraction_exact(design, scale=[1, 1, 100]).value
     assert abs(scaled - base) > 0.05
-    mc = sectors.fraction_monte_carlo(design, scale=[1, 1, 100])
+    mc = sector_fraction.fraction_monte_carlo(design, scale=[1, 1, 100])
     assert abs(mc.value - scaled) < 4 * mc.stderr
-    assert sectors.fraction_quadrature(design, scale=[1, 1, 100]).value == pytest.approx(scaled, abs=2e-5)
+    assert sector_fraction.fraction_quadrature(design, scale=[1, 1, 100]).value == pytest.approx(scaled, abs=2e-5)
 
 
 def test_monte_carlo_is_seeded(design):
-    a = sectors.fraction_monte_carlo(design, n_samples=1000, seed=7)
-    b = sectors.fraction_monte_carlo(design, n_samples=1000, seed=7)
+    a = sector_fraction.fraction_monte_carlo(design, n_samples=1000, seed=7)
+    b = sector_fraction.fraction_monte_carlo(design, n_samples=1000, seed=7)
     assert a == b
     assert "N = 1000" in a.describe() and "seed 7" in a.describe()
 
@@ -207,12 +207,12 @@ def test_monte_carlo_is_seeded(design):
         (lambda d: sectors.sector_slice(d, int_e=float("nan")), "int_e"),
         (lambda d: sectors.sector_slice(d, slice_index=1), "slice_index"),
         (lambda d: sectors.sector_slice(d, k=1), "k"),
-        (lambda d: sectors.fraction_monte_carlo(d, n_samples=10), "n_samples"),
-        (lambda d: sectors.fraction_monte_carlo(d, seed=1.5), "seed"),
-        (lambda d: sectors.fraction_exact(d, scale=[1, -1, 1]), "scale"),
-        (lambda d: sectors.fraction_exact(d, indices=[0, 0]), "indices"),
-        (lambda d: sectors.fraction_quadrature(d, indices=[0]), "indices"),
-        (lambda d: sectors.fraction_quadrature(d, n_z=2), "n_z"),
+        (lambda d: sector_fraction.fraction_monte_carlo(d, n_samples=10), "n_samples"),
+        (lambda d: sector_fraction.fraction_monte_carlo(d, seed=1.5), "seed"),
+        (lambda d: sector_fraction.fraction_exact(d, scale=[1, -1, 1]), "scale"),
+        (lambda d: sector_fraction.fraction_exact(d, indices=[0, 0]), "indices"),
+        (lambda d: sector_fraction.fraction_quadrature(d, indices=[0]), "indices"),
+        (lambda d: sector_fraction.fraction_quadrature(d, n_z=2), "n_z"),
     ],
 )
 def test_bad_input_names_the_parameter(design, call, name):

@@ -147,8 +147,23 @@ class NPIDDesign:
         return self.cpb > 0
 
     # ------------------------------------------------------------------ switch function
-    def _q(self, k: int, scaled: bool = True) -> np.ndarray:
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < len(self.Q_k):
+    def switching_matrix(self, k: int = 0, scaled: bool = True) -> np.ndarray:
+        """Q_k = K_k' B' P + P B K_k of Eqn (16), the matrix of the switch test x' Q_k x >= 0 (Eqn 17).
+
+        Parameters
+        ----------
+        k : int
+            High-gain term index, 0 for K_1.
+        scaled : bool
+            True: scaled to spectral norm 1, as printed in Eqn (34) (``Q_k[k]``); False: unscaled
+            (``Q_k_raw[k]``). The sign of x' Q_k x, hence the sector, is the same.
+
+        Returns
+        -------
+        (n, n) ndarray
+            The stored matrix itself (not a copy).
+        """
+        if not _checks.is_integer(k) or not 0 <= k < len(self.Q_k):
             raise ValueError(f"k: expected a high-gain term index in 0..{len(self.Q_k) - 1}, got {k!r}")
         return self.Q_k[k] if scaled else self.Q_k_raw[k]
 
@@ -161,7 +176,7 @@ class NPIDDesign:
     def sector_value(self, x, k: int = 0, scaled: bool = True) -> np.ndarray:
         """x' Q_k x for one state (n,) or many (..., n); the sector test of Eqns (17) and (26)."""
         x = self._states(x)
-        return np.einsum("...i,ij,...j->...", x, self._q(k, scaled), x)
+        return np.einsum("...i,ij,...j->...", x, self.switching_matrix(k, scaled), x)
 
     def in_sector(self, x, k: int = 0) -> np.ndarray:
         """True where high gain k may be applied: x' Q_k x >= 0."""
@@ -209,7 +224,7 @@ class NPIDDesign:
         q_vv = 0) separates quadrants and is not listed. A slice on which the form vanishes
         identically has no boundary lines, and an empty list is returned.
         """
-        q = self._q(k)
+        q = self.switching_matrix(k)
         v, p = self.velocity_index, self.position_index
         a, b, c = q[v, v], q[v, p], q[p, p]  # form a edot^2 + 2 b e edot + c e^2
         scale = max(abs(a), abs(b), abs(c))

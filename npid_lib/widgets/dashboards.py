@@ -27,7 +27,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..plots import sectors as plots
-from ..theory import sectors
+from ..theory import sector_fraction, sectors
 from ..theory.design import NPIDDesign
 
 _FIGURE_NUMBERS = itertools.count(1000)
@@ -243,8 +243,8 @@ class SectorExplorer(Dashboard):
             d = NPIDDesign(b.A, b.B, b.C, b.K0, [k1], np.diag(ql), b.velocity_index, b.position_index)
             self._design, self._design_key = d, key
             self._fractions = (
-                sectors.fraction_exact(d),
-                sectors.fraction_monte_carlo(d, n_samples=self.n_samples, seed=self.seed),
+                sector_fraction.fraction_exact(d),
+                sector_fraction.fraction_monte_carlo(d, n_samples=self.n_samples, seed=self.seed),
             )
         return self._design
 
@@ -288,7 +288,7 @@ def sector_explorer(
     edot_range: Sequence[float] = sectors.EDOT_RANGE,
     num: int = 201,
     n_samples: int = 20_000,
-    seed: int = sectors.MC_SEED,
+    seed: int = sector_fraction.MC_SEED,
 ) -> SectorExplorer:
     """The sector explorer dashboard: Q_L, K1 and the int e slice against Figure 8.
 

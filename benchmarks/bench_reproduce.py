@@ -29,7 +29,7 @@ def time_command(cold: bool = False) -> float:
 
 
 def time_sweep(repeats: int = 5) -> float:
-    from npid_lib.experiments.section6 import figure5_sweep
+    from npid_lib.experiments.figures5_7 import figure5_sweep
 
     figure5_sweep()  # compile / load the cache
     t0 = time.perf_counter()

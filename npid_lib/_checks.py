@@ -92,6 +92,13 @@ def is_integer(value: Any) -> bool:
     return not isinstance(value, (bool, np.bool_)) and isinstance(value, (int, np.integer))
 
 
+def boolean(name: str, value: Any) -> bool:
+    """True or False (a NumPy bool too); strings, numbers and None are refused, never read as truth values."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: expected True or False, got {value!r}")
+    return bool(value)
+
+
 def integer(name: str, value: Any, minimum: int | None = None, expected: str | None = None) -> int:
     """An integer (not a bool, not a float), at least ``minimum`` when given.
 

@@ -29,7 +29,7 @@ from typing import Callable, TextIO
 
 import numpy as np
 
-from .experiments import section6 as ex
+from . import experiments as ex
 
 #: Salt for SVG element ids, so that SVG files do not change between runs.
 SVG_HASHSALT = "npid-notebooks"

@@ -7,7 +7,7 @@ npid_lib.experiments), and notebooks 09-11 discuss every difference in size.
 import numpy as np
 import pytest
 
-from npid_lib.experiments import section6 as ex
+from npid_lib import experiments as ex
 from npid_lib.paper import published as paper
 
 

@@ -7,7 +7,8 @@ import sys
 
 import pytest
 
-from npid_lib.servo.loop import METRIC_KEYS, simulate, steady_state_metrics
+from npid_lib.servo.loop import simulate
+from npid_lib.servo.metrics import METRIC_KEYS, steady_state_metrics
 
 
 def _run(*args: str) -> subprocess.CompletedProcess:
@@ -15,12 +16,15 @@ def _run(*args: str) -> subprocess.CompletedProcess:
                           timeout=120)
 
 
-def test_cli_constants_match_the_library():
+def test_cli_defaults_are_the_library_settings():
     from npid_lib.cli import simulate as cli_simulate
-    from npid_lib.servo import loop as sim
+    from npid_lib.servo.settings import RunSettings
 
-    assert cli_simulate.METRIC_KEYS == sim.METRIC_KEYS
-    assert cli_simulate.DEFAULT_SETTLE_S == sim.DEFAULT_SETTLE_S
+    from npid_lib.cli.main import build_parser
+
+    args = build_parser().parse_args(["simulate"])
+    s = cli_simulate.settings_from(args)
+    assert s == RunSettings.make(freq=cli_simulate.DEFAULT_FREQ)
 
 
 def test_json_output_is_the_library_metrics():

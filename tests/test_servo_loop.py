@@ -12,7 +12,8 @@ from npid_lib.servo.controller import ControllerParams
 from npid_lib.theory.design import high_gain_coefficient
 from npid_lib.theory.references import ArrayReference, Sinusoid, Step
 from npid_lib.servo.plant import ServoParams
-from npid_lib.servo.loop import METRIC_KEYS, simulate, simulate_batch, steady_state_metrics
+from npid_lib.servo.loop import simulate, simulate_batch
+from npid_lib.servo.metrics import METRIC_KEYS, steady_state_metrics
 from npid_lib.paper.srv02b import K0_PRINTED, K1, state_space
 from npid_lib.theory.design import paper_design
 from servo_reference import reference_interval
@@ -236,7 +237,7 @@ def test_lugre_servo_in_the_loop_gives_the_same_picture():
 
 
 def test_runs_that_cannot_mean_anything_are_refused():
-    from npid_lib.servo.loop import MAX_SAMPLES
+    from npid_lib.servo.settings import MAX_SAMPLES
 
     with pytest.raises(ValueError, match=r"duration: expected at most \d+ samples"):
         simulate(duration=(MAX_SAMPLES + 1) * 1e-3)

@@ -9,102 +9,83 @@ Sensor noise is off unless --noise or --seed N is given.
 from __future__ import annotations
 
 import argparse
-import math
 import json
 
-from .. import _checks
+from ..servo.metrics import METRIC_KEYS, METRIC_UNITS
+from ..servo.settings import RunSettings
 
-# Kept here (equal to npid_lib.simulate's, which a test checks) so that building the command
-# line does not import the compiled simulator: other commands start without loading numba.
-METRIC_KEYS = ("rms_error_rad", "rms_command_V", "max_command_V", "residual_rad", "high_gain_fraction")
-DEFAULT_SETTLE_S = 3.0
+#: The defaults the flags show: those of the library's RunSettings, with the command's own
+#: reference frequency (2 rad/s: one whole period fits the 7 s window many times over).
+DEFAULTS = RunSettings()
+DEFAULT_FREQ = 2.0
 
-UNITS = {"rms_error_rad": "rad", "rms_command_V": "V", "max_command_V": "V", "residual_rad": "rad",
-         "high_gain_fraction": ""}
+#: Library parameter names as the flags that set them.
+LIBRARY_TO_FLAG = {"freq": "--freq", "amplitude": "--amplitude", "m1": "--m1", "q0": "--q0",
+                   "duration": "--duration", "ts": "--ts", "delay_samples": "--delay", "seed": "--seed",
+                   "settle": "--settle", "duration, ts": "--duration, --ts"}
 
 
 def add_parser(sub) -> None:
+    d = DEFAULTS
     p = sub.add_parser(
         "simulate",
         help="simulate sinusoid tracking on the SRV-02B and print steady-state metrics",
         description=__doc__.split("\n\n", 1)[1],
     )
-    p.add_argument("--freq", type=float, default=2.0, metavar="W", help="reference frequency [rad/s] (default 2)")
-    p.add_argument("--amplitude", type=float, default=0.2, metavar="A", help="reference amplitude [rad] (default 0.2)")
-    p.add_argument("--m1", type=float, default=0.0, metavar="M", help="maximum high-gain coefficient, Eqn (35) (default 0: PID)")
-    p.add_argument("--q0", type=float, default=0.006, metavar="Q", help="transition width of Eqn (35) (default 0.006)")
-    p.add_argument("--duration", type=float, default=10.0, metavar="T", help="run length [s] (default 10)")
-    p.add_argument("--ts", type=float, default=1e-3, metavar="S", help="sample period [s] (default 0.001)")
-    p.add_argument("--settle", type=float, default=DEFAULT_SETTLE_S, metavar="S",
-                   help=f"transient discarded before the metrics [s] (default {DEFAULT_SETTLE_S:g})")
-    p.add_argument("--delay", type=int, default=0, metavar="N", help="computation delay [samples] (default 0)")
+    p.add_argument("--freq", type=float, default=DEFAULT_FREQ, metavar="W",
+                   help=f"reference frequency [rad/s] (default {DEFAULT_FREQ:g})")
+    p.add_argument("--amplitude", type=float, default=d.amplitude, metavar="A",
+                   help=f"reference amplitude [rad] (default {d.amplitude:g})")
+    p.add_argument("--m1", type=float, default=d.m1, metavar="M",
+                   help=f"maximum high-gain coefficient, Eqn (35) (default {d.m1:g}: PID)")
+    p.add_argument("--q0", type=float, default=d.q0, metavar="Q",
+                   help=f"transition width of Eqn (35) (default {d.q0:g}, the paper's)")
+    p.add_argument("--duration", type=float, default=d.duration, metavar="T",
+                   help=f"run length [s] (default {d.duration:g})")
+    p.add_argument("--ts", type=float, default=d.ts, metavar="S", help=f"sample period [s] (default {d.ts:g})")
+    p.add_argument("--settle", type=float, default=d.settle, metavar="S",
+                   help=f"transient discarded before the metrics [s] (default {d.settle:g})")
+    p.add_argument("--delay", type=int, default=d.controller.delay_samples, metavar="N",
+                   help=f"computation delay [samples] (default {d.controller.delay_samples})")
     p.add_argument("--no-friction", action="store_true", help="frictionless servo")
     p.add_argument("--no-quantization", action="store_true", help="ideal (unquantized) sensors")
-    p.add_argument("--noise", action="store_true", help="add seeded Gaussian sensor noise (std 1 ADC level; seed 0)")
+    p.add_argument("--noise", action="store_true",
+                   help=f"add seeded Gaussian sensor noise (std 1 ADC level; seed {d.seed})")
     p.add_argument("--seed", type=int, default=None, metavar="N",
                    help="add the sensor noise with this seed (implies --noise)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
 
-def _validate(args: argparse.Namespace) -> None:
-    """Check every flag; a ValueError names the flag, the value and what was expected."""
-    def flag(name, check, value):
-        try:
-            check(name, value)
-        except ValueError as exc:
-            raise ValueError(f"--{name.replace('_', '-')}: {str(exc).split(': ', 1)[1]}") from None
+def settings_from(args: argparse.Namespace) -> RunSettings:
+    """The RunSettings of the flags; a ValueError names the flag the user typed.
 
-    flag("freq", _checks.positive, args.freq)
-    flag("amplitude", _checks.nonnegative, args.amplitude)
-    flag("m1", _checks.nonnegative, args.m1)
-    flag("q0", _checks.positive, args.q0)
-    flag("duration", _checks.positive, args.duration)
-    flag("ts", _checks.positive, args.ts)
-    flag("settle", _checks.nonnegative, args.settle)
-    if args.delay < 0:
-        raise ValueError(f"--delay: expected an integer >= 0, got {args.delay}")
-    if args.seed is not None and args.seed < 0:
-        raise ValueError(f"--seed: expected an integer >= 0, got {args.seed}")
-    ratio = args.duration / args.ts
-    if round(ratio) < 2 or abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
-        raise ValueError(f"--duration, --ts: expected --duration to hold a whole number (at least 2) of sample "
-                         f"periods --ts, got --duration {args.duration:g} s and --ts {args.ts:g} s")
-    if args.ts > 0.1:
-        raise ValueError(f"--ts: expected a sample period <= 0.1 s for a servo with poles near 24 rad/s, got {args.ts:g} s")
-    if args.settle >= args.duration:
-        raise ValueError(f"--settle: expected less than --duration {args.duration:g} s, got {args.settle:g} s")
-    period = 2 * math.pi / args.freq
-    if args.duration - args.settle < period:
-        raise ValueError(f"--freq: expected at least one whole reference period (2 pi / --freq = {period:.4g} s) in the "
-                         f"metrics window (--duration {args.duration:g} s minus --settle {args.settle:g} s); "
-                         f"got --freq {args.freq:g} rad/s: lengthen --duration or raise --freq")
-
-
-#: Library parameter names as the flags that set them.
-LIBRARY_TO_FLAG = {"freq": "--freq", "amplitude": "--amplitude", "m1": "--m1", "q0": "--q0",
-                   "duration": "--duration", "ts": "--ts", "delay_samples": "--delay", "seed": "--seed",
-                   "settle": "--settle"}
-
-
-def run(args: argparse.Namespace) -> int:
-    _validate(args)
-    from ..servo.loop import simulate, steady_state_metrics
-
+    Every rule is the library's (:class:`~npid_lib.servo.settings.RunSettings`), plus one of the
+    command's own: at least one whole reference period in the metrics window.
+    """
     try:
-        result = simulate(
+        settings = RunSettings.make(
             freq=args.freq, amplitude=args.amplitude, duration=args.duration, m1=args.m1, q0=args.q0,
-            ts=args.ts, friction=not args.no_friction, quantization=not args.no_quantization,
-            noise=args.noise or args.seed is not None, seed=0 if args.seed is None else args.seed,
+            ts=args.ts, settle=args.settle, friction=not args.no_friction, quantization=not args.no_quantization,
+            noise=args.noise or args.seed is not None, seed=DEFAULTS.seed if args.seed is None else args.seed,
             delay_samples=args.delay,
         )
+        settings.window_start(whole_periods=True)
     except ValueError as exc:  # the library names its parameter; report the flag the user typed
         name, _, rest = str(exc).partition(": ")
         raise ValueError(f"{LIBRARY_TO_FLAG.get(name, name)}: {rest}") from None
-    metrics = steady_state_metrics(result, settle=args.settle)
+    return settings
+
+
+def run(args: argparse.Namespace) -> int:
+    settings = settings_from(args)
+    from ..servo.loop import simulate  # the compiled simulator, loaded only when the command runs
+    from ..servo.metrics import steady_state_metrics
+
+    metrics = steady_state_metrics(simulate(settings=settings))
     if args.json:
         print(json.dumps(metrics, indent=2))
     else:
         for k in METRIC_KEYS:
-            print(f"{k:<20s} {metrics[k]:.6g} {UNITS[k]}".rstrip())
+            print(f"{k:<20s} {metrics[k]:.6g} {METRIC_UNITS[k]}".rstrip())
     return 0

@@ -1,8 +1,35 @@
-"""Experiments layer: the Section 6 experiments on the simulated servo (numbers only)."""
-from .section6 import (AMPLITUDE_RAD, DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_FREQ_RAD_S, FIGURE4_M1,
-                       FREQUENCIES_RAD_S, GROUPED_UP_TO_RAD_S, M1_VALUES, MIDDLE_BAND_RAD_S, SEED,
-                       SENSITIVITY_PARAMETERS, SETTLE_S, TABLE2_AMPLITUDE_RAD, TABLE2_FREQ_RAD_S, EffectiveGain,
-                       Figure4Runs, Figure5Sweep, ResidualMap, Sensitivity, Table2Result, all_sensitivities,
-                       chatter_index, effective_gain, effective_gain_ratio, figure4_runs, figure5_comparison,
-                       figure5_sweep, paper_table2, sensitivity, table2, table2_amplitude_dependence,
-                       table2_frequency_dependence)
+"""Experiments layer: the Section 6 experiments on the simulated servo (numbers only, nothing drawn).
+
+=====================  ===========================================================
+``choices``            what the paper states and the choices it leaves open
+``figure4``            Figure 4: PID and NPID tracking, chatter and its sources
+``figures5_7``         Figures 5-7: the m1 x frequency sweep, beside the paper's words
+``table2``             Table 2: the friction residual, and its dependence on the reference
+``sensitivity``        the headline numbers against each unstated assumption
+``effective_gain``     why the reduction is below proportional
+``live_sweep``         the numbers behind the live-sweep dashboard (notebook 12)
+=====================  ===========================================================
+
+The public names of the first six are gathered here (``from npid_lib import experiments as ex;
+ex.table2()``), with :func:`~npid_lib.servo.metrics.chatter_index`; ``live_sweep`` is imported
+as a module.
+"""
+from ..servo.metrics import chatter_index
+from .choices import (AMPLITUDE_RAD, DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_FREQ_RAD_S, FIGURE4_M1,
+                      FREQUENCIES_RAD_S, GROUPED_UP_TO_RAD_S, M1_VALUES, MIDDLE_BAND_RAD_S, SEED, SETTLE_S,
+                      TABLE2_AMPLITUDE_RAD, TABLE2_FREQ_RAD_S)
+from .effective_gain import EffectiveGain, effective_gain, effective_gain_ratio
+from .figure4 import Figure4Runs, figure4_runs
+from .figures5_7 import Figure5Sweep, figure5_comparison, figure5_sweep, m1_axis
+from .sensitivity import SENSITIVITY_PARAMETERS, Sensitivity, all_sensitivities, default_value, sensitivity
+from .table2 import (ResidualMap, Table2Result, paper_table2, table2, table2_amplitude_dependence,
+                     table2_frequency_dependence)
+
+__all__ = [
+    "AMPLITUDE_RAD", "DURATION_S", "FIGURE4_AMPLITUDE_RAD", "FIGURE4_FREQ_RAD_S", "FIGURE4_M1", "FREQUENCIES_RAD_S",
+    "GROUPED_UP_TO_RAD_S", "M1_VALUES", "MIDDLE_BAND_RAD_S", "SEED", "SETTLE_S", "TABLE2_AMPLITUDE_RAD",
+    "TABLE2_FREQ_RAD_S", "EffectiveGain", "effective_gain", "effective_gain_ratio", "Figure4Runs", "figure4_runs",
+    "Figure5Sweep", "figure5_comparison", "figure5_sweep", "m1_axis", "SENSITIVITY_PARAMETERS", "Sensitivity",
+    "all_sensitivities", "default_value", "sensitivity", "ResidualMap", "Table2Result", "paper_table2", "table2",
+    "table2_amplitude_dependence", "table2_frequency_dependence", "chatter_index",
+]

@@ -7,15 +7,18 @@ time constant of the low-pass filter on q1 (Section 6.1). :class:`LiveSweep` tur
 into
 
 * the NPID run at that setting and the PID run (m1 = 0) with the same other settings, both by
-  :func:`npid_lib.simulate.simulate`, with their steady-state metrics
-  (:func:`npid_lib.simulate.steady_state_metrics`) and chatter index
-  (:func:`npid_lib.experiments.chatter_index`) -- :meth:`LiveSweep.run`;
+  :func:`npid_lib.servo.loop.simulate`, with their steady-state metrics and chatter index
+  (:func:`npid_lib.servo.metrics.run_summary`) -- :meth:`LiveSweep.run`;
 * the curve of the steady-state metrics against m1 over :data:`M1_GRID` for the same other
-  settings, in one compiled call of :func:`npid_lib.simulate.simulate_batch` --
+  settings, in one compiled call of :func:`npid_lib.servo.loop.simulate_batch` --
   :meth:`LiveSweep.curve`.
 
+A setting is a view of :class:`~npid_lib.servo.settings.RunSettings` (:meth:`SweepSetting.run_settings`):
+its defaults and its rules (a sample period of at most 100 ms that divides the run) are those
+of the library's run settings.
+
 Run length and window. Every run lasts :data:`DURATION_S` = 10 s and the metrics discard the
-first :data:`SETTLE_S` = 3 s (the Section 6 experiments' choice, :mod:`npid_lib.experiments`):
+first :data:`SETTLE_S` = 3 s (the run settings' defaults, as in the Section 6 experiments):
 the slowest closed-loop pole of the PID design is at -4.80 1/s, so 3 s is 14 time constants,
 and the 7 s left hold at least one whole period of every reference from 1 rad/s up (the window
 is trimmed to whole periods). A 10 s run at 1 kHz takes about a millisecond.
@@ -30,22 +33,27 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from .. import _checks
-from .section6 import DURATION_S, FIGURE4_M1, SETTLE_S, chatter_index
-from ..servo.loop import SimResult, simulate, simulate_batch, steady_state_metrics, window_start
+from ..paper import published
+from ..servo.controller import DEFAULT_Q1_FILTER_TAU_S
+from ..servo.loop import SimResult, simulate, simulate_batch
+from ..servo.metrics import run_summary
+from ..servo.settings import DEFAULT_TS_S, RunSettings
+from .choices import DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_FREQ_RAD_S, FIGURE4_M1, SETTLE_S
 
 #: m1 values of the RMS-error-versus-m1 curve (the m1 slider's range, 0 to 10) [1].
 M1_GRID = tuple(float(m) for m in np.linspace(0.0, 10.0, 21))
 #: Ranges of the live sweep's sliders: m1 [1], freq [rad/s], amplitude [rad].
 M1_RANGE = (0.0, 10.0)
 #: The q0 slider: log10 q0 in steps of 0.05 from about -4 to -1, on a grid through the
-#: paper's q0 = 0.006 (a browser snaps a slider's value to its grid).
+#: paper's q0 (a browser snaps a slider's value to its grid).
 Q0_LOG10_STEP = 0.05
-Q0_LOG10_RANGE = (math.log10(0.006) - 36 * Q0_LOG10_STEP, math.log10(0.006) + 24 * Q0_LOG10_STEP)
+Q0_LOG10_RANGE = (math.log10(published.Q0.value) - 36 * Q0_LOG10_STEP,
+                  math.log10(published.Q0.value) + 24 * Q0_LOG10_STEP)
 FREQ_RANGE = (1.0, 15.0)
 AMPLITUDE_RANGE = (0.01, 1.0)
 #: Entries kept in each cache (PID runs, m1 curves).
@@ -61,7 +69,7 @@ class SweepSetting:
     m1 : float
         Maximum high-gain coefficient of Eqn (35), >= 0 [1] (Figure 4: 5).
     q0 : float
-        Transition width of Eqn (35), > 0 (paper 0.006).
+        Transition width of Eqn (35), > 0 (default the paper's).
     freq : float
         Reference frequency [rad/s], > 0 (Figure 5: 1 to 15).
     amplitude : float
@@ -77,42 +85,30 @@ class SweepSetting:
     """
 
     m1: float = FIGURE4_M1
-    q0: float = 0.006
-    freq: float = 1.0
-    amplitude: float = 0.2
+    q0: float = published.Q0.value
+    freq: float = FIGURE4_FREQ_RAD_S
+    amplitude: float = FIGURE4_AMPLITUDE_RAD
     friction: bool = True
     quantization: bool = True
-    ts: float = 1e-3
-    q1_filter_tau: float = 0.01
+    ts: float = DEFAULT_TS_S
+    q1_filter_tau: float = DEFAULT_Q1_FILTER_TAU_S
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "m1", _checks.nonnegative("m1", self.m1))
-        object.__setattr__(self, "q0", _checks.positive("q0", self.q0))
-        object.__setattr__(self, "freq", _checks.positive("freq", self.freq))
-        object.__setattr__(self, "amplitude", _checks.nonnegative("amplitude", self.amplitude))
-        object.__setattr__(self, "ts", _checks.positive("ts", self.ts))
-        object.__setattr__(self, "q1_filter_tau", _checks.nonnegative("q1_filter_tau", self.q1_filter_tau))
-        for name in ("friction", "quantization"):
-            v = getattr(self, name)
-            if not isinstance(v, (bool, np.bool_)):
-                raise ValueError(f"{name}: expected True or False, got {v!r}")
-            object.__setattr__(self, name, bool(v))
-        if self.ts > 0.1:
-            raise ValueError(f"ts: expected a sample period of at most 100 ms, got ts = {1e3 * self.ts:g} ms")
-        ratio = DURATION_S / self.ts
-        if abs(ratio - round(ratio)) > 1e-6 * ratio:
-            raise ValueError(f"ts: expected a sample period that divides the {DURATION_S:g} s run into whole "
-                             f"samples (e.g. 0.5, 1, 2 or 5 ms), got ts = {1e3 * self.ts:g} ms")
+        run = self.run_settings()  # every rule is the run settings' own
+        for name, value in (("m1", run.m1), ("q0", run.q0), ("freq", run.freq), ("amplitude", run.amplitude),
+                            ("friction", run.friction), ("quantization", run.quantization), ("ts", run.ts),
+                            ("q1_filter_tau", run.controller.q1_filter_tau)):
+            object.__setattr__(self, name, value)
+
+    def run_settings(self) -> RunSettings:
+        """The :class:`~npid_lib.servo.settings.RunSettings` of this setting (a :data:`DURATION_S` run)."""
+        return RunSettings.make(m1=self.m1, q0=self.q0, freq=self.freq, amplitude=self.amplitude,
+                                friction=self.friction, quantization=self.quantization, ts=self.ts,
+                                q1_filter_tau=self.q1_filter_tau, duration=DURATION_S, settle=SETTLE_S)
 
     def with_m1(self, m1: float) -> "SweepSetting":
         """The same setting with another m1."""
         return replace(self, m1=m1)
-
-    def simulate_kwargs(self) -> dict:
-        """Keywords of :func:`npid_lib.simulate.simulate` for this setting (duration 10 s)."""
-        kw = asdict(self)
-        kw["duration"] = DURATION_S
-        return kw
 
     def pid_key(self) -> tuple:
         """Cache key of the PID run: every field but m1 and q0 (neither acts when m1 = 0)."""
@@ -121,23 +117,6 @@ class SweepSetting:
     def curve_key(self) -> tuple:
         """Cache key of the m1 curve: every field but m1."""
         return tuple(getattr(self, f.name) for f in fields(self) if f.name != "m1")
-
-
-def run_metrics(result: SimResult) -> dict:
-    """Steady-state metrics of one run plus its chatter index.
-
-    Returns
-    -------
-    dict
-        The keys of :func:`npid_lib.simulate.steady_state_metrics` (``rms_error_rad`` [rad],
-        ``rms_command_V`` [V], ``max_command_V`` [V], ``residual_rad`` [rad],
-        ``high_gain_fraction`` [1]) over the window after :data:`SETTLE_S`, and ``chatter_V``
-        [V], the RMS sample-to-sample change of the command over the same window.
-    """
-    m = steady_state_metrics(result, settle=SETTLE_S)
-    i0 = window_start(result.t.size, result.ts, SETTLE_S, result.freq)
-    m["chatter_V"] = chatter_index(result.u, i0)
-    return m
 
 
 @dataclass
@@ -151,7 +130,7 @@ class SweepRun:
         The run at ``setting`` and the run at m1 = 0 with the same other settings (the same
         object when m1 = 0).
     metrics, pid_metrics : dict
-        :func:`run_metrics` of each.
+        :func:`~npid_lib.servo.metrics.run_summary` of each (steady-state metrics, ``chatter_V``, ``mean_k1``).
     window_start_s : float
         Start of the steady-state window of the metrics [s].
     """
@@ -259,8 +238,8 @@ class LiveSweep:
         key = setting.pid_key()
         hit = self._pid.get(key)
         if hit is None:
-            result = simulate(**setting.with_m1(0.0).simulate_kwargs())
-            hit = (result, run_metrics(result))
+            result = simulate(settings=setting.with_m1(0.0).run_settings())
+            hit = (result, run_summary(result))
             self.pid_runs += 1
             self._remember(self._pid, key, hit)
         else:
@@ -275,10 +254,10 @@ class LiveSweep:
         if setting.m1 == 0.0:
             npid, metrics = pid, dict(pid_metrics)
         else:
-            npid = simulate(**setting.simulate_kwargs())
-            metrics = run_metrics(npid)
+            npid = simulate(settings=setting.run_settings())
+            metrics = run_summary(npid)
             self.npid_runs += 1
-        i0 = window_start(npid.t.size, npid.ts, SETTLE_S, npid.freq)
+        i0 = npid.settings.window_start()
         return SweepRun(setting, npid, pid, metrics, pid_metrics, float(npid.t[i0]))
 
     def curve(self, setting: SweepSetting) -> M1Curve:
@@ -288,10 +267,7 @@ class LiveSweep:
         if hit is not None:
             self._curves.move_to_end(key)
             return hit
-        kw = setting.simulate_kwargs()
-        for name in ("m1", "q0", "freq"):
-            kw.pop(name)
-        b = simulate_batch(m1=self.m1_grid, q0=(setting.q0,), freq=(setting.freq,), settle=SETTLE_S, **kw)
+        b = simulate_batch(m1=self.m1_grid, q0=(setting.q0,), freq=(setting.freq,), settings=setting.run_settings())
         hit = M1Curve(m1=self.m1_grid.copy(), rms_error_rad=b.rms_error_rad[:, 0, 0],
                       rms_command_V=b.rms_command_V[:, 0, 0], max_command_V=b.max_command_V[:, 0, 0],
                       high_gain_fraction=b.high_gain_fraction[:, 0, 0], key=key)

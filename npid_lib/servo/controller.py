@@ -15,7 +15,7 @@ measured y) leaves no O(Ts) bias between the two. The low-pass filter starts at 
 (q1f = 0 before the first sample). m1 = 0 gives the linear PID baseline K0.
 
 Defaults: K0 = [2.778, 33.33, 100] as printed, K1 = [0, 33.33, 0], Q_k1 of the NPIDDesign of
-Section 6 (Q_L = I), q0 = 0.006, filter time constant 10 ms (it averages the 36.5 mrad/s
+Section 6 (Q_L = I), q0 of the paper (``published.Q0``), filter time constant 10 ms (it averages the 36.5 mrad/s
 tachometer quantization over about 10 samples while adding only 0.15 rad of lag at the
 15 rad/s top of Figure 5, far below the 0.324 s time-to-arrive of the sector boundary).
 
@@ -31,6 +31,7 @@ import numba
 import numpy as np
 
 from .. import _checks
+from ..paper import published
 from ..paper.srv02b import K0_PRINTED, K1 as K1_PAPER
 
 
@@ -39,6 +40,10 @@ def _paper_Q_k1() -> tuple:
     from ..theory.design import paper_design
 
     return tuple(map(tuple, paper_design().Q_k[0]))
+
+
+#: Default time constant of the low-pass filter on q1 [s] (see the module docstring).
+DEFAULT_Q1_FILTER_TAU_S = 0.01
 
 
 @dataclass(frozen=True)
@@ -50,7 +55,7 @@ class ControllerParams:
     m1 : float
         Maximum high-gain coefficient of Eqn (35), >= 0 [1]; 0 is the linear PID.
     q0 : float
-        Transition width of Eqn (35), > 0 [state units] (paper: 0.006).
+        Transition width of Eqn (35), > 0 [state units] (default the paper's, ``published.Q0``).
     q1_filter_tau : float
         Time constant of the first-order low-pass on q1 [s], >= 0 (0: no filter).
     K0 : (3,) tuple
@@ -66,8 +71,8 @@ class ControllerParams:
     """
 
     m1: float = 0.0
-    q0: float = 0.006
-    q1_filter_tau: float = 0.01
+    q0: float = published.Q0.value
+    q1_filter_tau: float = DEFAULT_Q1_FILTER_TAU_S
     K0: tuple = tuple(float(v) for v in K0_PRINTED)
     K1: tuple = tuple(float(v) for v in K1_PAPER)
     Q_k1: tuple = field(default_factory=_paper_Q_k1)
@@ -83,10 +88,7 @@ class ControllerParams:
         if not np.allclose(Q, Q.T):
             raise ValueError("Q_k1: expected a symmetric matrix")
         object.__setattr__(self, "Q_k1", tuple(map(tuple, Q.tolist())))
-        d = self.delay_samples
-        if isinstance(d, bool) or not isinstance(d, (int, np.integer)) or d < 0:
-            raise ValueError(f"delay_samples: expected an integer >= 0, got {d!r}")
-        object.__setattr__(self, "delay_samples", int(d))
+        object.__setattr__(self, "delay_samples", _checks.integer("delay_samples", self.delay_samples, 0))
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """K0 (3,), K1 (3,) and Q_k1 (3, 3) as float arrays."""

@@ -150,10 +150,8 @@ class ServoParams:
                              f"got {self.friction_conversion!r}")
         if self.friction_model not in FRICTION_MODELS:
             raise ValueError(f"friction_model: expected one of {FRICTION_MODELS}, got {self.friction_model!r}")
-        for name, lo in (("adc_bits", 1), ("substeps", 1)):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
-                raise ValueError(f"{name}: expected an integer >= {lo}, got {v!r}")
+        for name in ("adc_bits", "substeps"):
+            _checks.integer(name, getattr(self, name), 1)
 
     # ------------------------------------------------------------ friction in model volts
     @property

@@ -15,8 +15,8 @@
 
 Figures are drawn on ``matplotlib.figure.Figure`` objects (Agg canvas, no pyplot), so the
 command never touches the interactive backend. SVG files are reproducible: a fixed
-``svg.hashsalt`` and no date in the metadata. Progress goes to stderr: redrawn in place with
-``\\r`` on a terminal, one line per step otherwise.
+``svg.hashsalt`` and no date in the metadata. Progress goes to stderr as a tqdm bar, the step
+just finished after the count.
 """
 from __future__ import annotations
 
@@ -27,61 +27,14 @@ import sys
 from pathlib import Path
 from typing import Callable, TextIO
 
+from tqdm import tqdm
+
 import numpy as np
 
 from . import experiments as ex
 
 #: Salt for SVG element ids, so that SVG files do not change between runs.
 SVG_HASHSALT = "npid-notebooks"
-
-
-class ProgressBar:
-    """A plain-text progress bar on a stream: ``[#####.....] 5/10 figure5``.
-
-    On a terminal (``stream.isatty()``) the line is redrawn in place with ``\\r`` and ended with a
-    newline by :meth:`close`; on anything else each step is printed on its own line.
-
-    Parameters
-    ----------
-    total : int
-        Number of steps, >= 1.
-    stream : text stream, optional
-        Where to write (default ``sys.stderr``).
-    width : int
-        Characters inside the brackets.
-    """
-
-    def __init__(self, total: int, stream: TextIO | None = None, width: int = 20) -> None:
-        if isinstance(total, bool) or not isinstance(total, int) or total < 1:
-            raise ValueError(f"total: expected an integer >= 1, got {total!r}")
-        self.total, self.done, self.width = total, 0, int(width)
-        self.stream = sys.stderr if stream is None else stream
-        isatty = getattr(self.stream, "isatty", None)
-        self.tty = bool(isatty and isatty())
-        self._last_len = 0
-
-    def render(self, label: str) -> str:
-        """The bar text after :attr:`done` steps with ``label``."""
-        filled = int(round(self.width * self.done / self.total))
-        return f"[{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} {label}"
-
-    def step(self, label: str) -> None:
-        """Count one step done and show it."""
-        self.done = min(self.done + 1, self.total)
-        text = self.render(label)
-        if self.tty:
-            pad = " " * max(0, self._last_len - len(text))
-            self.stream.write("\r" + text + pad)
-            self._last_len = len(text)
-        else:
-            self.stream.write(text + "\n")
-        self.stream.flush()
-
-    def close(self) -> None:
-        """End the in-place line on a terminal."""
-        if self.tty and self._last_len:
-            self.stream.write("\n")
-            self.stream.flush()
 
 
 # ===================================================================== writers
@@ -319,15 +272,12 @@ def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[
         Every file written.
     """
     path = check_out_dir(out)
-    bar = ProgressBar(len(STEPS), stream) if progress else None
     store: dict = {}
     files: list[Path] = []
-    try:
+    with tqdm(total=len(STEPS), desc="reproduce", unit="step", file=sys.stderr if stream is None else stream,
+              disable=not progress, mininterval=0.0, dynamic_ncols=True) as bar:
         for label, fn in STEPS:
             files += fn(path, store)
-            if bar:
-                bar.step(label)
-    finally:
-        if bar:
-            bar.close()
+            bar.set_postfix_str(label, refresh=False)
+            bar.update(1)
     return files

@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from npid_lib.reproduce import STEPS, ProgressBar
+from npid_lib.reproduce import STEPS
 
 FIGURES = ("figure4", "figure5", "figure6", "figure7", "figure8", "table2", "table2_frequency")
 TABLES = ("figure4", "figure5", "figure5_comparison", "table2", "table2_frequency", "table2_amplitude", "sensitivity")
@@ -81,28 +81,30 @@ def test_csv_readable(out):
         assert len(table) >= 2 and all(len(r) == len(table[0]) for r in table)
 
 
-def test_progress_is_one_line_per_step_off_a_terminal(out):
+def test_progress_bar_counts_every_step_on_stderr(out):
     _, proc = out
-    lines = proc.stderr.splitlines()
-    assert len(lines) == len(STEPS)
-    assert "\r" not in proc.stderr
-    assert lines[-1].startswith("[" + "#" * 20 + "]") and f"{len(STEPS)}/{len(STEPS)}" in lines[-1]
+    final = proc.stderr.replace("\r", "\n").strip().splitlines()[-1]
+    assert final.startswith("reproduce: 100%") and f"{len(STEPS)}/{len(STEPS)}" in final
+    assert final.rstrip().endswith(STEPS[-1][0] + "]")  # the step just finished follows the count
+    for label, _ in STEPS:
+        assert label in proc.stderr
     assert proc.stdout.startswith("wrote ")
 
 
-def test_progress_redraws_in_place_on_a_terminal():
-    class Tty(io.StringIO):
-        def isatty(self):
-            return True
+def test_progress_goes_to_the_stream_and_quiet_prints_nothing(tmp_path, monkeypatch):
+    from npid_lib import reproduce as rp
 
-    s = Tty()
-    bar = ProgressBar(4, s, width=8)
-    for label in ("a", "bb", "c", "d"):
-        bar.step(label)
-    bar.close()
-    text = s.getvalue()
-    assert text.count("\r") == 4 and text.endswith("\n") and text.count("\n") == 1
-    assert "[##......] 1/4 a" in text and "[########] 4/4 d" in text
+    def step(out, store):
+        (out / "x.txt").write_text("x")
+        return [out / "x.txt"]
+
+    monkeypatch.setattr(rp, "STEPS", (("first", step), ("second", step)))
+    loud, quiet = io.StringIO(), io.StringIO()
+    assert rp.reproduce(tmp_path / "a", progress=True, stream=loud) == [tmp_path / "a" / "x.txt"] * 2
+    rp.reproduce(tmp_path / "b", progress=False, stream=quiet)
+    assert quiet.getvalue() == ""
+    final = loud.getvalue().replace("\r", "\n").strip().splitlines()[-1]
+    assert "2/2" in final and final.rstrip().endswith("second]")
 
 
 def test_out_is_a_file(tmp_path):

@@ -3,9 +3,10 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from npid_lib.theory.design import paper_design
+from npid_lib.theory.design import NPIDDesign, paper_design
 from npid_lib.theory import phase_rule
 from npid_lib.theory import regulator
+from npid_lib.theory.references import ArrayReference, Ramp, Sinusoid, Step
 from npid_lib.paper import srv02b
 
 X0 = np.array([0.0, 0.5, 0.0])  # 0.5 rad position error, at rest, no integral
@@ -57,11 +58,12 @@ def test_linear_limits_match_matrix_exponential(design):
 
 
 def test_sinusoid_tracking_and_reference(design):
-    ref = regulator.sinusoid_reference(0.2, 5.0)
-    xd, xdd = ref(0.3)
+    ref = Sinusoid(0.2, 5.0)
+    xd, xdd = ref.desired(0.3)
     xi = xdd - design.A @ xd
     assert xi[1:] == pytest.approx([0.0, 0.0], abs=1e-15)  # footnote 1: int y_d cancels
-    x0 = ref(0.0)[0] - np.array([0.0, 0.1, 0.0])
+    assert ref.xi(0.3, design.A) == pytest.approx(xi, abs=1e-15)  # Eqn (24)
+    x0 = ref(0.0) - np.array([0.0, 0.1, 0.0])
     lin = regulator.simulate(design, x0, 6.0, rule="off", reference=ref)
     npid = regulator.simulate(design, x0, 6.0, m1=5.0, q0=0.006, reference=ref)
     late = lin.t > 4.0
@@ -73,7 +75,7 @@ def test_sinusoid_tracking_and_reference(design):
 
 
 def test_set_point_integral_grows_error_integral_bounded(design):
-    ref = regulator.set_point_reference(1.0)
+    ref = Step(1.0)  # the set point y_d = 1 rad from t = 0
     sim = regulator.simulate(design, np.zeros(3), 8.0, m1=5.0, q0=0.006, reference=ref)
     assert sim.x[-1, 2] > 6.0  # int y keeps growing, about t - const
     assert np.abs(sim.error[:, 2]).max() < 1.0  # int e stays bounded
@@ -83,15 +85,38 @@ def test_set_point_integral_grows_error_integral_bounded(design):
 
 def test_ramp_reference_xi_constant(design):
     # y_d = v t: xi = xdot_d - A x_d = [a0 v, 0, 0] at every t (footnote 1, Eqn 24)
-    ref = regulator.ramp_reference(0.5)
+    ref = Ramp(0.5)
     for t in (0.0, 1.3, 8.0):
-        x_d, xdot_d = ref(t)
+        x_d, xdot_d = ref.desired(t)
         assert x_d == pytest.approx([0.5, 0.5 * t, 0.25 * t * t])
         assert xdot_d - design.A @ x_d == pytest.approx([0.5 * srv02b.A0, 0.0, 0.0], abs=1e-12)
     h = 1e-6  # xdot_d is the time derivative of x_d
-    assert (ref(2.0 + h)[0] - ref(2.0 - h)[0]) / (2 * h) == pytest.approx(ref(2.0)[1], rel=1e-6)
+    assert (ref(2.0 + h) - ref(2.0 - h)) / (2 * h) == pytest.approx(ref.desired(2.0)[1], rel=1e-6)
+    t = np.linspace(0.0, 8.0, 9)  # vectorised: one row per time
+    assert ref.xi(t, design.A) == pytest.approx(np.tile([0.5 * srv02b.A0, 0.0, 0.0], (9, 1)), abs=1e-12)
     with pytest.raises(ValueError, match="rate"):
-        regulator.ramp_reference(float("nan"))
+        Ramp(float("nan"))
+
+
+@pytest.mark.parametrize("ref, first", [
+    (Sinusoid(0.2, 4.0, phase=0.3, offset=0.05), 1), (Step(0.1, 1.0, initial=0.02), 1), (Ramp(-0.4, initial=0.1), 1),
+    (ArrayReference([0, 1, 2], [0, 1, 0]), 1),
+    # given velocities need not be the slope of y_d's interpolant: only int y_d -> y_d is checked
+    (ArrayReference([0, 1, 2], [0, 1, 0], ydot=[0.5, 1.0, -1.0]), 2),
+])
+def test_reference_rate_is_the_derivative_of_x_d(ref, first):
+    t = np.array([0.3, 0.7, 1.4, 1.9])  # away from the step instant and the array's knots
+    x_d, xdot_d = ref.desired(t)
+    assert np.array_equal(x_d, ref(t)) and x_d.shape == (4, 3)
+    ydot, y, Y = ref.states(t)
+    assert np.array_equal(xdot_d[:, 1], ydot) and np.array_equal(xdot_d[:, 2], y)  # [yddot_d, ydot_d, y_d]
+    h = 1e-6
+    assert (ref(t + h)[:, first:] - ref(t - h)[:, first:]) / (2 * h) == pytest.approx(xdot_d[:, first:], abs=1e-6)
+    ydot_h = lambda s: ref.states(s)[0]  # noqa: E731 - the velocity the user gave, or the slope
+    assert (ydot_h(t + h) - ydot_h(t - h)) / (2 * h) == pytest.approx(xdot_d[:, 0], abs=1e-5)
+    for ti in t:  # one instant gives the same numbers as the vectorised call
+        xd1, xdd1 = ref.desired(float(ti))
+        assert np.array_equal(xd1, x_d[t == ti][0]) and np.array_equal(xdd1, xdot_d[t == ti][0])
 
 
 def test_simulate_validates(design):
@@ -107,6 +132,11 @@ def test_simulate_validates(design):
         regulator.simulate(design, X0, 1.0, q0=0.01, k_fn=lambda e: np.array([-1.0]))
     with pytest.raises(ValueError, match="design"):
         regulator.simulate("servo", X0, 1.0)
+    with pytest.raises(ValueError, match="reference"):
+        regulator.simulate(design, X0, 1.0, reference=lambda t: (np.zeros(3), np.zeros(3)))
+    two_state = NPIDDesign(-np.eye(2), [1, 0], [0, 1], [0, 0], [[0, 1]])
+    with pytest.raises(ValueError, match="reference"):
+        regulator.simulate(two_state, [0.0, 1.0], 1.0, reference=Step(1.0))  # x_d has 3 states
     with pytest.raises(ValueError, match="V"):
         regulator.max_relative_increase([1.0])
 

@@ -228,6 +228,20 @@ def test_sinusoid_xi():
     assert np.abs(f(t)).max() == pytest.approx(ss.sinusoid_xi_bar(0.2, 5.0, srv02b.A0), rel=1e-6)
 
 
+def test_exact_sinusoid_is_the_numerical_reference():
+    """The sympy x_d, xdot_d and xi are what theory.references.Sinusoid returns for numbers."""
+    r = ss.sinusoid_reference()
+    ref = r.numeric(0.2, 5.0)
+    vals = {r.amplitude: 0.2, r.omega: 5.0, ss.a0: srv02b.A0}
+    t = np.linspace(0.0, 3.0, 301)
+    x_d, xdot_d = ref.desired(t)
+    A, _, _ = srv02b.state_matrices()
+    for exact, numeric in [(r.x_d, x_d), (r.xdot_d, xdot_d), (r.xi, ref.xi(t, A))]:
+        for i in range(3):
+            f = sp.lambdify(r.t, exact[i].subs(vals), "numpy")
+            assert np.broadcast_to(f(t), t.shape) == pytest.approx(numeric[:, i], abs=1e-12)
+
+
 def test_symbol_helpers_validate():
     with pytest.raises(ValueError, match="rows"):
         symbolic.matrix("a", 0, 2)

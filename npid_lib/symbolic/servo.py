@@ -22,6 +22,7 @@ import numpy as np
 import sympy as sp
 
 from .. import _checks
+from ..theory.references import Sinusoid
 from .algebra import lyapunov_exact
 
 #: Symbols of the servo closed forms (all positive): a0 [1/s], b0 [rad/(V s)], b = a0 b0
@@ -152,22 +153,33 @@ def pid_from_double_zero(zero: float, ki_: float) -> tuple[float, float, float]:
 
 @dataclass(frozen=True)
 class SinusoidReference:
-    """Desired state x_d = [ydot_d, y_d, int y_d] for y_d = amplitude sin(omega t), and its xi."""
+    """The exact (sympy) form of ``theory.references.Sinusoid(amplitude, omega)``, and its xi.
 
-    t: sp.Symbol
-    amplitude: sp.Symbol
-    omega: sp.Symbol
-    x_d: sp.Matrix
-    xdot_d: sp.Matrix
+    y_d = amplitude sin(omega t) (phase 0, offset 0, int y_d from 0) in the states of Eqn (33):
+    ``x_d``, ``xdot_d`` and ``xi`` are what the numerical reference returns from
+    ``desired(t)`` and ``xi(t, A)``; :meth:`numeric` gives that reference for numbers.
+    """
+
+    t: sp.Symbol  #: time [s]
+    amplitude: sp.Symbol  #: Y [rad]
+    omega: sp.Symbol  #: [rad/s]
+    x_d: sp.Matrix  #: [ydot_d, y_d, int y_d]
+    xdot_d: sp.Matrix  #: [yddot_d, ydot_d, y_d]
     xi: sp.Matrix  #: Eqn (24): [amplitude omega (a0 cos - omega sin), 0, 0]
     xi_bar: sp.Expr  #: max_t ||xi|| = amplitude omega sqrt(omega^2 + a0^2)
+
+    def numeric(self, amplitude: float, omega: float) -> Sinusoid:
+        """The numerical reference with these values [rad], [rad/s]: ``Sinusoid(amplitude, freq=omega)``."""
+        return Sinusoid(amplitude=amplitude, freq=omega)
 
 
 def sinusoid_reference() -> SinusoidReference:
     """xi(t) of Eqn (24) for the servo tracking y_d = Y sin(omega t) (int y_d from 0).
 
-    The int y component cancels (footnote 1): xi has only a velocity entry,
-    Y omega (a0 cos(omega t) - omega sin(omega t)), whose peak is Y omega sqrt(omega^2 + a0^2).
+    The exact counterpart of :class:`npid_lib.theory.references.Sinusoid`, derived here by
+    differentiating and integrating y_d. The int y component cancels (footnote 1): xi has only
+    a velocity entry, Y omega (a0 cos(omega t) - omega sin(omega t)), whose peak is
+    Y omega sqrt(omega^2 + a0^2).
     """
     t = sp.Symbol("t", real=True)
     Y, w = sp.symbols("Y omega", positive=True)

@@ -307,7 +307,7 @@ def high_gain_coefficient(q1, m1: float, q0: float) -> np.ndarray:
     m1 : float
         Maximum high-gain coefficient, >= 0 (m1 = 0 is the linear PID).
     q0 : float
-        Width of the transition, > 0 (the paper tuned q0 = 0.006).
+        Width of the transition, > 0 (the paper's tuned value is ``published.Q0``).
 
     Returns
     -------

@@ -28,3 +28,18 @@ def test_plot_helpers_return_artists_and_restore_rcparams():
     assert [ln.get_label() for ln in lines] == ["y", "y_d"]
     assert dict(plt.rcParams) == before
     plt.close("all")
+
+
+def test_servo_plots_use_the_palette():
+    from matplotlib.colors import same_color
+
+    from npid_lib.plots import style
+
+    run = simulate(freq=2.0, m1=5.0, duration=2.0)
+    art = plots_servo.plot_tracking(run)
+    lines = {a.get_label(): a for a in art if hasattr(a, "get_label")}
+    assert same_color(lines["$y_d$"].get_color(), style.REFERENCE_COLOR)
+    assert same_color(lines["$y$"].get_color(), style.NPID_COLOR)
+    shaded = [a for a in art if a.get_label() == "high gain on ($k_1 > 0$)"]
+    assert shaded and same_color(shaded[0].get_facecolor()[:3], style.HIGH_GAIN_COLOR)
+    plt.close("all")

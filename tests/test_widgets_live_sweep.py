@@ -19,7 +19,8 @@ import pytest  # noqa: E402
 from npid_lib.experiments import live_sweep  # noqa: E402
 from npid_lib.plots import live_sweep as plots_live_sweep  # noqa: E402
 from npid_lib.widgets import dashboards as widgets  # noqa: E402
-from npid_lib.servo.loop import simulate, simulate_batch, steady_state_metrics  # noqa: E402
+from npid_lib.servo.loop import simulate, simulate_batch  # noqa: E402
+from npid_lib.servo.metrics import steady_state_metrics  # noqa: E402
 
 
 @pytest.fixture
@@ -203,7 +204,7 @@ def test_static_figure_draws_the_same_numbers():
         art = plots_live_sweep.plot_live_sweep(run, curve, fig=fig)
         np.testing.assert_array_equal(art.lines["e_npid"].get_ydata(), 1e3 * run.npid.e)
         np.testing.assert_array_equal(art.lines["e_pid"].get_ydata(), 1e3 * run.pid.e)
-        assert not any(a.get_animated() for a in art.artists())  # all drawn by savefig
+        assert not any(a.get_animated() for a in art.artists)  # all drawn by savefig
         labels = [ax.get_ylabel() for ax in art.axes.values()]
         assert all(re.search(r"\[.+\]|Eqn", lab) for lab in labels), labels
         assert [t.get_text() for t in art.legend.get_texts()] == ["reference y_d", "PID (m1 = 0)", "NPID (m1 as set)"]

@@ -1,9 +1,10 @@
-"""Plot helpers for the Section 6 experiments: Figures 4, 5, 6 and 7 of the paper, simulated.
+"""Plot helpers for the Section 6 experiments: Figures 4, 5, 6 and 7 of the paper, simulated, and Table 2.
 
 Each helper takes ``fig=None`` or ``ax=None`` (a new pyplot figure when None; pass a
 ``matplotlib.figure.Figure`` to draw without pyplot, as ``npid_lib.reproduce`` does), returns
-the artists it made, never calls ``plt.show()`` and applies its style inside
-``matplotlib.rc_context`` so the global ``rcParams`` are left as they were.
+the list of artists it drew, never calls ``plt.show()`` and applies the suite's style
+(:mod:`npid_lib.plots.style`) inside ``style_context``, so the global ``rcParams`` are left as
+they were. The m1 values of a sweep are drawn in :data:`~npid_lib.plots.style.M1_COLORS`.
 """
 from __future__ import annotations
 
@@ -11,30 +12,12 @@ import matplotlib as mpl
 import numpy as np
 
 from ..paper import published as paper
-from ..experiments.section6 import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S, Figure4Runs, Figure5Sweep, chatter_index
-
-#: rcParams of the experiment figures (applied only inside the helpers).
-STYLE = {"axes.grid": True, "grid.alpha": 0.3, "axes.titlesize": 10.5, "axes.labelsize": 9.5,
-         "legend.fontsize": 8.5, "xtick.labelsize": 8.5, "ytick.labelsize": 8.5}
-#: One colour per m1 value (0, 1, 2, 5).
-M1_COLORS = ("#444444", "#1f77b4", "#2ca02c", "#d62728")
-PID_COLOR, NPID_COLOR = "#7f7f7f", "#d62728"
-
-
-def _new_figure(figsize):
-    import matplotlib.pyplot as plt
-
-    return plt.figure(figsize=figsize)
-
-
-def _new_axes(ax, figsize=(7.0, 4.2)):
-    if ax is None:
-        ax = _new_figure(figsize).add_subplot()
-    return ax
-
-
-def _color(i: int) -> str:
-    return M1_COLORS[i % len(M1_COLORS)]
+from ..experiments.choices import GROUPED_UP_TO_RAD_S, MIDDLE_BAND_RAD_S
+from ..experiments.figure4 import Figure4Runs
+from ..experiments.figures5_7 import Figure5Sweep
+from ..servo.metrics import chatter_index
+from .style import (BAND_COLOR, GUIDE_COLOR, NO_FRICTION_COLOR, NO_FRICTION_LINESTYLE, NPID_COLOR, PAPER_COLOR,
+                    PID_COLOR, REFERENCE_COLOR, m1_color, new_axes, style_context)
 
 
 def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0), split_control: bool = True) -> dict:
@@ -56,21 +39,20 @@ def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0), split_control: boo
 
     Returns
     -------
-    dict
-        ``axes`` (the four or five Axes, top to bottom) and ``lines`` (every Line2D drawn).
+    list of Artist
+        Every line drawn, top panel first (the axes are ``fig.axes``, top to bottom).
     """
-    with mpl.rc_context(STYLE):
-        if fig is None:
-            fig = _new_figure((8.0, 9.4 if split_control else 8.2))
+    with style_context():
         n = 5 if split_control else 4
-        axes = fig.subplots(n, 1, sharex=True)
+        axes = new_axes(fig=fig, figsize=(8.0, 9.4 if split_control else 8.2), nrows=n, sharex=True)
+        fig = axes[0].figure
         ax_y, ax_e, ax_k = axes[0], axes[1], axes[-1]
         ax_u = (axes[2], axes[3]) if split_control else (axes[2], axes[2])
         pid, npid = runs.pid, runs.npid
         sel = (pid.t >= t_range[0]) & (pid.t <= t_range[1])
         t = pid.t[sel]
         lines = []
-        lines += ax_y.plot(t, pid.y_d[sel], color="black", lw=1.0, ls="--", label="reference $y_d$")
+        lines += ax_y.plot(t, pid.y_d[sel], color=REFERENCE_COLOR, lw=1.0, ls="--", label="reference $y_d$")
         lines += ax_y.plot(t, pid.y[sel], color=PID_COLOR, lw=1.1, label="PID ($m_1$ = 0)")
         lines += ax_y.plot(t, npid.y[sel], color=NPID_COLOR, lw=1.1, label=f"NPID ($m_1$ = {npid.controller.m1:g})")
         ax_y.set_ylabel("motion $y$ [rad]")
@@ -80,7 +62,7 @@ def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0), split_control: boo
             chatter = chatter_index(r.u[sel]) if t.size > 1 else float("nan")
             lines += ax.plot(t, r.u[sel], color=c, lw=0.7, label=f"{name}: chatter {chatter:.3f} V/sample")
         ax_e.set_ylabel("error $e$ [mrad]")
-        ax_e.axhline(0.0, color="0.5", lw=0.6)
+        lines.append(ax_e.axhline(0.0, color=GUIDE_COLOR, lw=0.6))
         ax_e.legend(loc="upper left", ncol=2)
         if split_control:
             lo = min(ax.get_ylim()[0] for ax in ax_u)
@@ -93,7 +75,8 @@ def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0), split_control: boo
             ax_u[0].set_ylabel("control $u$ [V]")
             ax_u[0].legend(loc="upper right", ncol=2)
         lines += ax_k.plot(t, npid.k1[sel], color=NPID_COLOR, lw=0.8, label="NPID $k_1(t)$, Eqn (35)")
-        ax_k.axhline(npid.controller.m1, color="0.4", lw=0.8, ls=":", label=f"$m_1$ = {npid.controller.m1:g}")
+        lines.append(ax_k.axhline(npid.controller.m1, color=GUIDE_COLOR, lw=0.8, ls=":",
+                                  label=f"$m_1$ = {npid.controller.m1:g}"))
         ax_k.set_ylim(-0.2, npid.controller.m1 * 1.4 + 0.1)
         ax_k.set_ylabel("$k_1$ [1]")
         ax_k.set_xlabel("time $t$ [s]")
@@ -103,14 +86,14 @@ def figure4(runs: Figure4Runs, fig=None, t_range=(3.0, 10.0), split_control: boo
                        f"{noise} sensor noise")
         fig.align_ylabels(axes)
         fig.tight_layout()
-    return {"axes": list(axes), "lines": lines}
+    return lines
 
 
 def _per_m1(ax, sweep: Figure5Sweep, values, marker="o") -> list:
     lines = []
     for i, m in enumerate(sweep.m1):
         name = "PID ($m_1$ = 0)" if m == 0 else f"NPID $m_1$ = {m:g}"
-        lines += ax.plot(sweep.frequency_rad_s, values[i], marker=marker, ms=3.5, lw=1.2, color=_color(i), label=name)
+        lines += ax.plot(sweep.frequency_rad_s, values[i], marker=marker, ms=3.5, lw=1.2, color=m1_color(i), label=name)
     ax.set_xlabel("reference frequency [rad/s]")
     ax.set_xlim(sweep.frequency_rad_s.min() - 0.3, sweep.frequency_rad_s.max() + 0.3)
     return lines
@@ -124,13 +107,12 @@ def figure5(sweep: Figure5Sweep, fig=None) -> dict:
 
     Returns
     -------
-    dict
-        ``axes`` (two Axes) and ``lines``.
+    list of Artist
+        Every line and span drawn, upper panel first (the axes are ``fig.axes``).
     """
-    with mpl.rc_context(STYLE):
-        if fig is None:
-            fig = _new_figure((8.4, 6.6))
-        ax, axd = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    with style_context():
+        ax, axd = new_axes(fig=fig, figsize=(8.4, 6.6), nrows=2, sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+        fig = ax.figure
         lines = _per_m1(ax, sweep, 1e3 * sweep.rms_error_rad)
         ax.set_yscale("log")
         ax.yaxis.set_major_formatter(mpl.ticker.ScalarFormatter())
@@ -141,12 +123,12 @@ def figure5(sweep: Figure5Sweep, fig=None) -> dict:
         amp = sweep.settings.get("amplitude", 0.2)
         ax.set_title(f"Paper Figure 5 (simulated): RMS tracking error, amplitude {amp:g} rad")
         for i in range(1, sweep.m1.size):
-            lines += axd.plot(sweep.frequency_rad_s, sweep.reduction_db[i], marker="o", ms=3.5, lw=1.2, color=_color(i),
+            lines += axd.plot(sweep.frequency_rad_s, sweep.reduction_db[i], marker="o", ms=3.5, lw=1.2, color=m1_color(i),
                               label=f"$m_1$ = {sweep.m1[i]:g}")
-            lines.append(axd.axhline(sweep.proportional_db[i], color=_color(i), ls="--", lw=0.8))
-        lines.append(axd.axhline(paper.FIGURE5_MAX_REDUCTION_DB.value, color="black", ls=":", lw=1.0,
+            lines.append(axd.axhline(sweep.proportional_db[i], color=m1_color(i), ls="--", lw=0.8))
+        lines.append(axd.axhline(paper.FIGURE5_MAX_REDUCTION_DB.value, color=PAPER_COLOR, ls=":", lw=1.0,
                                  label="paper: up to 15 dB"))
-        axd.axvspan(*MIDDLE_BAND_RAD_S, color="0.85", alpha=0.5, lw=0, label="middle band (our reading)")
+        lines.append(axd.axvspan(*MIDDLE_BAND_RAD_S, color=BAND_COLOR, lw=0, label="middle band (our reading)"))
         axd.set_ylabel("error reduction [dB]")
         axd.set_xlabel("reference frequency [rad/s]")
         axd.set_ylim(0, 17)
@@ -154,7 +136,7 @@ def figure5(sweep: Figure5Sweep, fig=None) -> dict:
                    title="dashed: proportional\n20 log10(1 + $m_1$)", title_fontsize=7.5)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
         fig.tight_layout()
-    return {"axes": [ax, axd], "lines": lines}
+    return lines
 
 
 def figure6(sweep: Figure5Sweep, ax=None, ratio_ax=None) -> list:
@@ -169,11 +151,16 @@ def figure6(sweep: Figure5Sweep, ax=None, ratio_ax=None) -> list:
     ratio_ax : matplotlib.axes.Axes, optional
         When given, each NPID command divided by the PID's (m1 = 0) at the same frequency [1] is
         drawn there, where differences of a few per cent that overlap in ``ax`` can be read.
+
+    Returns
+    -------
+    list of Artist
+        Every line and span drawn (those of ``ratio_ax`` last).
     """
-    with mpl.rc_context(STYLE):
-        ax = _new_axes(ax)
+    with style_context():
+        ax = new_axes(ax, (7.0, 4.2))
         lines = _per_m1(ax, sweep, sweep.rms_command_V)
-        lines.append(ax.axvspan(sweep.frequency_rad_s.min(), GROUPED_UP_TO_RAD_S, color="0.9", lw=0,
+        lines.append(ax.axvspan(sweep.frequency_rad_s.min(), GROUPED_UP_TO_RAD_S, color=BAND_COLOR, lw=0,
                                 label=f"paper: tightly grouped up to {GROUPED_UP_TO_RAD_S:g} rad/s"))
         ax.set_ylabel("RMS command [V]")
         ax.set_title("Paper Figure 6 (simulated): RMS command")
@@ -182,9 +169,9 @@ def figure6(sweep: Figure5Sweep, ax=None, ratio_ax=None) -> list:
             pid = sweep.rms_command_V[0]
             for i in range(1, sweep.m1.size):
                 lines += ratio_ax.plot(sweep.frequency_rad_s, sweep.rms_command_V[i] / pid, marker="o", ms=3.5,
-                                       lw=1.2, color=_color(i), label=f"$m_1$ = {sweep.m1[i]:g}")
-            lines.append(ratio_ax.axhline(1.0, color=_color(0), lw=1.0, label="PID"))
-            lines.append(ratio_ax.axvspan(sweep.frequency_rad_s.min(), GROUPED_UP_TO_RAD_S, color="0.9", lw=0))
+                                       lw=1.2, color=m1_color(i), label=f"$m_1$ = {sweep.m1[i]:g}")
+            lines.append(ratio_ax.axhline(1.0, color=m1_color(0), lw=1.0, label="PID"))
+            lines.append(ratio_ax.axvspan(sweep.frequency_rad_s.min(), GROUPED_UP_TO_RAD_S, color=BAND_COLOR, lw=0))
             ratio_ax.set_ylabel("RMS command / PID's [1]")
             ratio_ax.set_xlabel("reference frequency [rad/s]")
             ratio_ax.legend(loc="upper left", ncol=4)
@@ -193,11 +180,14 @@ def figure6(sweep: Figure5Sweep, ax=None, ratio_ax=None) -> list:
 
 
 def figure7(sweep: Figure5Sweep, ax=None) -> list:
-    """Figure 7: peak command [V] against frequency for each m1, with the 10 V saturation."""
-    with mpl.rc_context(STYLE):
-        ax = _new_axes(ax)
+    """Figure 7: peak command [V] against frequency for each m1, with the 10 V saturation.
+
+    Returns the list of lines drawn.
+    """
+    with style_context():
+        ax = new_axes(ax, (7.0, 4.2))
         lines = _per_m1(ax, sweep, sweep.max_command_V)
-        lines.append(ax.axhline(paper.U_SATURATION_V.value, color="black", ls="--", lw=1.0,
+        lines.append(ax.axhline(paper.U_SATURATION_V.value, color=PAPER_COLOR, ls="--", lw=1.0,
                                 label=f"hardware saturation {paper.U_SATURATION_V.value:g} V"))
         ax.set_ylim(0, paper.U_SATURATION_V.value * 1.08)
         ax.set_ylabel("maximum command [V]")
@@ -207,14 +197,18 @@ def figure7(sweep: Figure5Sweep, ax=None) -> list:
 
 
 def residual_map(rmap, ax=None) -> list:
-    """Table 2's residual against the swept reference setting, friction on (solid) and off (dotted)."""
-    with mpl.rc_context(STYLE):
-        ax = _new_axes(ax, (7.0, 3.8))
+    """Table 2's residual against the swept reference setting, friction on (solid) and off (dotted).
+
+    Returns the list of lines drawn.
+    """
+    with style_context():
+        ax = new_axes(ax, (7.0, 3.8))
         lines = []
         for i, m in enumerate(rmap.m1):
-            lines += ax.plot(rmap.values, 1e3 * rmap.residual_rad[i], marker="o", ms=3.5, color=_color(i),
+            lines += ax.plot(rmap.values, 1e3 * rmap.residual_rad[i], marker="o", ms=3.5, color=m1_color(i),
                              label=f"$m_1$ = {m:g}, friction")
-            lines += ax.plot(rmap.values, 1e3 * rmap.residual_no_friction_rad[i], ls=":", color=_color(i),
+            lines += ax.plot(rmap.values, 1e3 * rmap.residual_no_friction_rad[i], ls=NO_FRICTION_LINESTYLE,
+                             color=m1_color(i),
                              label=f"$m_1$ = {m:g}, no friction")
         ax.set_xlabel(f"reference {rmap.parameter} [{rmap.unit}]")
         ax.set_ylabel("motion-error residual [mrad]")
@@ -224,14 +218,18 @@ def residual_map(rmap, ax=None) -> list:
 
 
 def table2_bars(result, ax=None) -> list:
-    """Table 2 as bars: the paper's residuals beside ours with and without friction [mrad]."""
-    with mpl.rc_context(STYLE):
-        ax = _new_axes(ax, (7.0, 3.8))
+    """Table 2 as bars: the paper's residuals beside ours with and without friction [mrad].
+
+    Returns the list of the three ``BarContainer`` drawn (paper, friction, no friction).
+    """
+    with style_context():
+        ax = new_axes(ax, (7.0, 3.8))
         x = np.arange(result.m1.size)
         w = 0.27
-        bars = [ax.bar(x - w, 1e3 * result.paper_residual_rad, w, color="0.55", label="paper (measured)"),
+        bars = [ax.bar(x - w, 1e3 * result.paper_residual_rad, w, color=PAPER_COLOR, label="paper (measured)"),
                 ax.bar(x, 1e3 * result.residual_rad, w, color=NPID_COLOR, label="simulated, friction"),
-                ax.bar(x + w, 1e3 * result.residual_no_friction_rad, w, color="#1f77b4", label="simulated, no friction")]
+                ax.bar(x + w, 1e3 * result.residual_no_friction_rad, w, color=NO_FRICTION_COLOR,
+                       label="simulated, no friction")]
         ax.set_xticks(x, [f"{m:g}" for m in result.m1])
         ax.set_xlabel("maximum high-gain coefficient $m_1$")
         ax.set_ylabel("motion-error residual [mrad]")

@@ -4,7 +4,8 @@ Left column, against time t [s]: reference and position [rad], error e = y_d - y
 command u [V] and the high-gain coefficient k1 of Eqn (35) [1], each with the PID run (m1 = 0,
 grey) under the NPID run (blue) and a dotted line where the metrics' steady-state window
 starts. Right column, against m1: the steady-state RMS error [mrad] and the RMS and peak
-command [V] of the m1 curve, with the current setting marked.
+command [V] of the m1 curve, with the current setting marked (colours: the palette of
+:mod:`npid_lib.plots.style`).
 
 :class:`LiveSweepArtists` builds the artists once and :meth:`LiveSweepArtists.update` moves
 them (``set_data``, axis limits, a few texts), so the same code draws the notebook's static
@@ -18,22 +19,17 @@ artists (:meth:`LiveSweepArtists.dynamic_artists`) changed, and :class:`BlitRedr
 repaints just those artists over a saved background (matplotlib's blitting recipe).
 
 Nothing here calls ``plt.show()``; rcParams are changed only inside
-:func:`npid_lib.plots.style_context`.
+:func:`npid_lib.plots.style.style_context`.
 """
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..experiments.live_sweep import M1_RANGE, M1Curve, SweepRun
-from .sectors import style_context
+from .style import CURRENT_COLOR, GUIDE_COLOR, NPID_COLOR, PID_COLOR, REFERENCE_COLOR, new_figure, style_context
 
-PID_COLOR = "#8c8c8c"
-NPID_COLOR = "#1f77b4"
-REF_COLOR = "#000000"
-COMMAND_COLOR = "#d62728"
 #: Figure size [inch] of the live sweep (the dashboard canvas is this at 100 dpi).
 FIGSIZE = (9.0, 6.0)
 
@@ -77,12 +73,13 @@ class LiveSweepArtists:
         ``"y"``, ``"e"``, ``"u"``, ``"k1"`` (time panels), ``"curve_e"``, ``"curve_u"`` (m1 curve).
     lines : dict of str to Line2D
         Every updatable line by name (``"y_pid"``, ``"y_npid"``, ``"e_pid"``, ...).
+    artists : list of Artist
+        Every artist :meth:`update` changes.
     """
 
     def __init__(self, fig: Figure | None = None):
         with style_context():
-            if fig is None:
-                fig = plt.figure(figsize=FIGSIZE)
+            fig = new_figure(fig, FIGSIZE)
             self.fig = fig
             gs = fig.add_gridspec(4, 2, width_ratios=(2.35, 1.0), left=0.08, right=0.985, bottom=0.08,
                                   top=0.955, wspace=0.32, hspace=0.12)
@@ -95,7 +92,7 @@ class LiveSweepArtists:
             self.axes = {"y": ay, "e": ae, "u": au, "k1": ak, "curve_e": ce, "curve_u": cu}
             L = {}
             e0 = np.zeros(2)
-            L["y_ref"], = ay.plot(e0, e0, color=REF_COLOR, ls="--", lw=1.0, label="reference y_d")
+            L["y_ref"], = ay.plot(e0, e0, color=REFERENCE_COLOR, ls="--", lw=1.0, label="reference y_d")
             L["y_pid"], = ay.plot(e0, e0, color=PID_COLOR, lw=1.2, label="PID (m1 = 0)")
             L["y_npid"], = ay.plot(e0, e0, color=NPID_COLOR, lw=1.0, label="NPID (m1 as set)")
             L["e_pid"], = ae.plot(e0, e0, color=PID_COLOR, lw=1.0)
@@ -103,19 +100,19 @@ class LiveSweepArtists:
             L["u_pid"], = au.plot(e0, e0, color=PID_COLOR, lw=1.0)
             L["u_npid"], = au.plot(e0, e0, color=NPID_COLOR, lw=0.7)
             L["k1_npid"], = ak.plot(e0, e0, color=NPID_COLOR, lw=0.8)
-            L["k1_m1"], = ak.plot(e0, e0, color=NPID_COLOR, ls=":", lw=1.0)
+            L["k1_m1"], = ak.plot(e0, e0, color=GUIDE_COLOR, ls=":", lw=1.0)
             self.m1_text = ay.text(0.01, 0.95, "", transform=ay.transAxes, ha="left", va="top", fontsize=9,
                                    color=NPID_COLOR, fontweight="bold")
-            self.window_lines = [ax.axvline(0.0, color="0.3", ls=":", lw=1.0) for ax in (ay, ae, au, ak)]
+            self.window_lines = [ax.axvline(0.0, color=GUIDE_COLOR, ls=":", lw=1.0) for ax in (ay, ae, au, ak)]
             L["curve_e"], = ce.plot(e0, e0, color=NPID_COLOR, marker=".", ms=4, lw=1.2, label="RMS error")
             L["curve_e_pid"], = ce.plot([0.0], [0.0], ls="none", marker="s", ms=6, color=PID_COLOR, label="PID")
             L["curve_e_now"], = ce.plot([0.0], [0.0], ls="none", marker="o", ms=9, mfc="none", mew=2.0,
-                                         color=COMMAND_COLOR, label="this m1")
+                                         color=CURRENT_COLOR, label="this m1")
             L["curve_u_rms"], = cu.plot(e0, e0, color=NPID_COLOR, marker=".", ms=4, lw=1.2, label="RMS")
             L["curve_u_max"], = cu.plot(e0, e0, color=NPID_COLOR, ls="--", lw=1.0, label="peak")
             L["curve_u_now"], = cu.plot([0.0, 0.0], [0.0, 0.0], ls="none", marker="o", ms=8, mfc="none",
-                                         mew=2.0, color=COMMAND_COLOR, label="this m1")
-            self.m1_marker_lines = [ax.axvline(0.0, color=COMMAND_COLOR, lw=0.8, alpha=0.6) for ax in (ce, cu)]
+                                         mew=2.0, color=CURRENT_COLOR, label="this m1")
+            self.m1_marker_lines = [ax.axvline(0.0, color=CURRENT_COLOR, lw=0.8, alpha=0.6) for ax in (ce, cu)]
             self.lines = L
             self._base = None  # the non-m1 setting now shown
             ay.set_ylabel("position [rad]")
@@ -140,6 +137,7 @@ class LiveSweepArtists:
     #: Names of the lines that depend on m1 (redrawn on their own by :class:`BlitRedraw`).
     DYNAMIC = ("y_npid", "e_npid", "u_npid", "k1_npid", "k1_m1", "curve_e_now", "curve_u_now")
 
+    @property
     def artists(self) -> list:
         """Every artist :meth:`update` changes."""
         return list(self.lines.values()) + self.window_lines + self.m1_marker_lines + [self.m1_text, self.time_title]
@@ -154,9 +152,9 @@ class LiveSweepArtists:
         Parameters
         ----------
         run : SweepRun
-            From :meth:`npid_lib.live_sweep.LiveSweep.run`.
+            From :meth:`npid_lib.experiments.live_sweep.LiveSweep.run`.
         curve : M1Curve, optional
-            From :meth:`npid_lib.live_sweep.LiveSweep.curve` for the same other settings.
+            From :meth:`npid_lib.experiments.live_sweep.LiveSweep.curve` for the same other settings.
 
         Returns
         -------

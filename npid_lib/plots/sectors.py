@@ -1,19 +1,15 @@
-"""Plot helpers for the notebooks (matplotlib only; the maths lives in the numerical modules).
+"""Figure 8: the high-gain sectors in the (e, edot) plane (Section 6.1).
 
-Every helper takes ``ax=None`` (a new figure is made when it is None), returns the artists it
-made, never calls ``plt.show()``, and applies the suite's style with ``style_context`` so that
-the global ``rcParams`` are restored afterwards.
-
-``SectorArtists`` draws Figure 8 (the high-gain sectors in the (e, edot) plane, Section 6.1)
-and can update itself in place (``update``), which the dashboards of ``npid_lib.widgets`` use.
+:func:`plot_sectors` draws a panel and returns its :class:`SectorArtists`, which hold every
+artist (``.artists``) and update the panel in place (``update``), as the sector explorer
+dashboard of :mod:`npid_lib.widgets` does. Colours and rcParams come from
+:mod:`npid_lib.plots.style` (applied inside ``style_context``, so rcParams are restored);
+nothing here calls ``plt.show()``.
 """
 from __future__ import annotations
 
-import contextlib
-from typing import Iterator, Sequence
+from typing import Sequence
 
-import matplotlib as mpl
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
@@ -21,46 +17,16 @@ from matplotlib.patches import Patch
 
 from ..theory import sectors
 from ..theory.design import NPIDDesign, SectorLine
+from .style import (BACKGROUND_COLOR, BOUNDARY_COLOR, EDGE_COLOR, GUIDE_COLOR, HIGH_GAIN_COLOR, LABEL_COLOR,
+                    LOW_GAIN_COLOR, STYLE, TIME_TO_ARRIVE_COLOR, new_axes, style_context)
 
-#: rcParams of the suite's figures (applied only inside ``style_context``).
-STYLE = {
-    "figure.figsize": (7.6, 4.6),
-    "figure.dpi": 100,
-    "axes.grid": True,
-    "grid.alpha": 0.3,
-    "axes.titlesize": 11,
-    "axes.labelsize": 10,
-    "legend.fontsize": 8.5,
-    "xtick.labelsize": 9,
-    "ytick.labelsize": 9,
-    "savefig.format": "png",
-}
-#: Colour of the region where high gain is allowed.
-HIGH_GAIN_COLOR = "#9ecae1"
-#: Colour of the time-to-arrive lines.
-LINE_COLOR = "#d62728"
+__all__ = ["BOUNDARY_WIDTH", "LINE_WIDTH", "SectorArtists", "label_state_axes", "plot_sectors"]
+
 #: Line widths: the black sector boundary is drawn wider, underneath the dashed time-to-arrive
 #: line, so that both stay visible where they coincide (the slice int e = 0 of Figure 8).
 BOUNDARY_WIDTH = 3.0
 LINE_WIDTH = 1.5
-_REGION_CMAP = ListedColormap(["#ffffff", HIGH_GAIN_COLOR])
-
-
-@contextlib.contextmanager
-def style_context(**overrides) -> Iterator[None]:
-    """Apply ``STYLE`` (and overrides) to ``rcParams``; restore the previous values on exit."""
-    params = dict(STYLE)
-    params.update({k.replace("__", "."): v for k, v in overrides.items()})
-    with mpl.rc_context(params):  # restores the previous rcParams in its own finally
-        yield
-
-
-def new_axes(ax=None, figsize: Sequence[float] | None = None):
-    """Return ``ax`` or, when it is None, the axes of a new pyplot figure of the suite's size."""
-    if ax is not None:
-        return ax
-    _, ax = plt.subplots(figsize=figsize or STYLE["figure.figsize"])
-    return ax
+_REGION_CMAP = ListedColormap([LOW_GAIN_COLOR, HIGH_GAIN_COLOR])
 
 
 def label_state_axes(ax) -> None:
@@ -72,12 +38,12 @@ def label_state_axes(ax) -> None:
 def _legend_handles(with_lines: bool = True) -> list:
     """Legend entries of a Figure 8 panel (the time-to-arrive entry only when ``with_lines``)."""
     handles = [
-        Patch(facecolor=HIGH_GAIN_COLOR, edgecolor="0.5", label=r"high gain allowed, $x^T Q_{k1} x \geq 0$"),
-        Patch(facecolor="white", edgecolor="0.5", label="low gain only"),
-        Line2D([], [], color="k", lw=BOUNDARY_WIDTH, label="sector boundary in this slice"),
+        Patch(facecolor=HIGH_GAIN_COLOR, edgecolor=EDGE_COLOR, label=r"high gain allowed, $x^T Q_{k1} x \geq 0$"),
+        Patch(facecolor=LOW_GAIN_COLOR, edgecolor=EDGE_COLOR, label="low gain only"),
+        Line2D([], [], color=BOUNDARY_COLOR, lw=BOUNDARY_WIDTH, label="sector boundary in this slice"),
     ]
     if with_lines:
-        handles.append(Line2D([], [], color=LINE_COLOR, lw=LINE_WIDTH, ls="--",
+        handles.append(Line2D([], [], color=TIME_TO_ARRIVE_COLOR, lw=LINE_WIDTH, ls="--",
                               label="time-to-arrive line (slice $\\int e = 0$)"))
     return handles
 
@@ -112,18 +78,18 @@ class SectorArtists:
             vmin=0.0, vmax=1.0, interpolation="bilinear", extent=(*self.e_range, *self.edot_range),
             zorder=0,
         )
-        ax.axhline(0.0, color="0.35", lw=0.8, zorder=1)
-        ax.axvline(0.0, color="0.35", lw=0.8, zorder=1)
+        ax.axhline(0.0, color=GUIDE_COLOR, lw=0.8, zorder=1)
+        ax.axvline(0.0, color=GUIDE_COLOR, lw=0.8, zorder=1)
         self.boundary = None
-        self.lines = [ax.plot([], [], color=LINE_COLOR, lw=LINE_WIDTH, ls="--", zorder=3)[0] for _ in range(2)]
+        self.lines = [ax.plot([], [], color=TIME_TO_ARRIVE_COLOR, lw=LINE_WIDTH, ls="--", zorder=3)[0] for _ in range(2)]
         self.line_labels = [
-            ax.text(0, 0, "", color=LINE_COLOR, fontsize=9, ha="left", va="bottom", zorder=4,
-                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
+            ax.text(0, 0, "", color=TIME_TO_ARRIVE_COLOR, fontsize=9, ha="left", va="bottom", zorder=4,
+                    bbox=dict(boxstyle="round,pad=0.2", fc=BACKGROUND_COLOR, ec="none", alpha=0.8))
             for _ in range(2)
         ]
         pos = {"I": (0.96, 0.95), "II": (0.04, 0.95), "III": (0.04, 0.05), "IV": (0.96, 0.05)}
         self.quadrant_labels = [
-            ax.text(x, y, q, transform=ax.transAxes, fontsize=13, fontweight="bold", color="0.25",
+            ax.text(x, y, q, transform=ax.transAxes, fontsize=13, fontweight="bold", color=LABEL_COLOR,
                     ha="right" if x > 0.5 else "left", va="top" if y > 0.5 else "bottom", zorder=5)
             for q, (x, y) in pos.items()
         ]
@@ -159,7 +125,7 @@ class SectorArtists:
         v = sector_slice.value
         if v.min() < 0 < v.max():
             self.boundary = self.ax.contour(
-                sector_slice.e, sector_slice.edot, v, levels=[0.0], colors="k", linewidths=BOUNDARY_WIDTH, zorder=2
+                sector_slice.e, sector_slice.edot, v, levels=[0.0], colors=BOUNDARY_COLOR, linewidths=BOUNDARY_WIDTH, zorder=2
             )
         for i, (artist, label) in enumerate(zip(self.lines, self.line_labels)):
             if i < len(lines):

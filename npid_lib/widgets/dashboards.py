@@ -278,7 +278,7 @@ class SectorExplorer(Dashboard):
             f"share of this window allowed: {100 * sl.window_fraction:.1f} %",
             f"<span style='background:{plots.HIGH_GAIN_COLOR}'>&nbsp;shaded&nbsp;</span>: high gain allowed "
             "(x' Q_k1 x >= 0); black: sector boundary in this slice; "
-            f"<span style='color:{plots.LINE_COLOR}'>red dashed</span>: time-to-arrive line of the slice int e = 0",
+            f"<span style='color:{plots.TIME_TO_ARRIVE_COLOR}'>red dashed</span>: time-to-arrive line of the slice int e = 0",
         ]
 
 

@@ -31,7 +31,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 import numpy as np  # noqa: E402
 
-from npid_lib.widgets import dashboards as widgets  # noqa: E402
+from npid_lib import widgets  # noqa: E402
 from npid_lib.experiments.live_sweep import LiveSweep, SweepSetting  # noqa: E402
 
 BUDGET_MS = 50.0

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from npid_lib.widgets import dashboards as widgets  # noqa: E402
+from npid_lib import widgets  # noqa: E402
 
 
 @pytest.fixture
@@ -115,3 +115,35 @@ def test_import_leaves_the_backend_and_figures_alone():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
+
+
+def test_readout_key_uses_the_palette(explorer):
+    from npid_lib.plots import style
+
+    text = explorer.readout.value
+    assert f"background:{style.HIGH_GAIN_COLOR}" in text
+    assert f"color:{style.TIME_TO_ARRIVE_COLOR}" in text
+
+
+def test_package_layout():
+    """One module per dashboard, none named like an exported function, imports only at the top."""
+    import ast
+    import pathlib
+
+    import npid_lib.widgets as pkg
+
+    assert set(pkg.__all__) == {"sector_explorer", "live_sweep", "SectorExplorer", "LiveSweepDashboard",
+                                "Dashboard", "ipympl_figure"}
+    folder = pathlib.Path(pkg.__file__).parent
+    names = {p.stem for p in folder.glob("*.py")}
+    assert names == {"__init__", "base", "sector_dashboard", "sweep_dashboard"}
+    assert not names & set(pkg.__all__)
+    assert callable(pkg.live_sweep) and callable(pkg.sector_explorer)  # not shadowed by a module
+    for path in sorted(folder.glob("*.py")) + sorted((folder.parent / "plots").glob("*.py")):
+        text = path.read_text()
+        assert len(text.splitlines()) <= 400, path.name
+        body = ast.parse(text).body
+        kinds = [isinstance(n, (ast.Import, ast.ImportFrom)) for n in body]
+        first_other = next((i for i, (n, k) in enumerate(zip(body, kinds))
+                            if not k and not (i == 0 and isinstance(n, ast.Expr))), len(body))
+        assert not any(kinds[first_other:]), f"{path.name}: an import after the first statement"

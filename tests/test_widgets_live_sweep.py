@@ -18,7 +18,7 @@ import pytest  # noqa: E402
 
 from npid_lib.experiments import live_sweep  # noqa: E402
 from npid_lib.plots import live_sweep as plots_live_sweep  # noqa: E402
-from npid_lib.widgets import dashboards as widgets  # noqa: E402
+from npid_lib import widgets  # noqa: E402
 from npid_lib.servo.loop import simulate, simulate_batch  # noqa: E402
 from npid_lib.servo.metrics import steady_state_metrics  # noqa: E402
 

@@ -98,19 +98,19 @@ def test_frictionless_interval_is_the_linear_zoh_solution():
 # ----------------------------------------------------------------- sticking
 def test_below_breakaway_the_servo_does_not_creep():
     r = open_loop_response(np.full(2000, 0.999 * FC), 1e-3)
-    assert np.all(r["y"] == 0.0) and np.all(r["ydot"] == 0.0)
+    assert np.all(r.y == 0.0) and np.all(r.ydot == 0.0)
     r = open_loop_response(np.full(2000, -0.999 * FC), 1e-3, x0=(0.0, 0.1, 0.0))
-    assert np.all(r["y"] == 0.1)
+    assert np.all(r.y == 0.1)
 
 
 def test_above_breakaway_it_moves_as_the_closed_form_says():
     u = 1.1 * FC
     r = open_loop_response(np.full(1000, u), 1e-3)
     vinf = B * (u - FC) / A
-    t = r["t"]
-    assert r["ydot"] == pytest.approx(vinf * (1 - np.exp(-A * t)), abs=1e-13)
-    assert r["y"] == pytest.approx(vinf * (t - (1 - np.exp(-A * t)) / A), abs=1e-13)
-    assert r["y"][-1] > 0.0
+    t = r.t
+    assert r.ydot == pytest.approx(vinf * (1 - np.exp(-A * t)), abs=1e-13)
+    assert r.y == pytest.approx(vinf * (t - (1 - np.exp(-A * t)) / A), abs=1e-13)
+    assert r.y[-1] > 0.0
 
 
 def test_stiction_above_coulomb_needs_a_kick_then_keeps_sliding():
@@ -118,7 +118,7 @@ def test_stiction_above_coulomb_needs_a_kick_then_keeps_sliding():
     u = np.full(1000, 1.2 * FC)  # between Coulomb and static
     assert np.all(open_loop_response(u, 1e-3, servo)["y"] == 0.0)
     moving = open_loop_response(u, 1e-3, servo, x0=(0.5, 0.0, 0.0))
-    assert np.all(moving["ydot"] > 0.0)  # once sliding, only Coulomb friction opposes
+    assert np.all(moving.ydot > 0.0)  # once sliding, only Coulomb friction opposes
 
 
 def test_reversal_with_small_torque_passes_into_a_stuck_interval():
@@ -127,23 +127,23 @@ def test_reversal_with_small_torque_passes_into_a_stuck_interval():
     w = B * (u - FC)  # decelerating: Coulomb opposes +v
     t_stop = math.log1p(-v0 * A / w) / A
     y_stop = w / A * t_stop + (v0 - w / A) * (1 - math.exp(-A * t_stop)) / A
-    after = r["t"] > t_stop
-    assert np.all(r["ydot"][after] == 0.0)
-    assert np.all(r["ydot"][~after] > 0.0)
-    assert r["y"][after] == pytest.approx(np.full(after.sum(), y_stop), abs=1e-13)
+    after = r.t > t_stop
+    assert np.all(r.ydot[after] == 0.0)
+    assert np.all(r.ydot[~after] > 0.0)
+    assert r.y[after] == pytest.approx(np.full(after.sum(), y_stop), abs=1e-13)
 
 
 def test_reversal_with_large_torque_goes_straight_through_zero():
     v0, u = 1.0, -2.0 * FC
     r = open_loop_response(np.full(2000, u), 1e-3, x0=(v0, 0.0, 0.0))
-    assert not np.any(r["ydot"] == 0.0)  # never rests
-    assert r["ydot"][-1] < 0.0
+    assert not np.any(r.ydot == 0.0)  # never rests
+    assert r.ydot[-1] < 0.0
     # after the crossing the motion is the backward-sliding closed form from the crossing point
     w1 = B * (u - FC)
     tc = math.log1p(-v0 * A / w1) / A
     w2 = B * (u + FC)
-    t = r["t"][r["t"] > tc] - tc
-    assert r["ydot"][r["t"] > tc] == pytest.approx(w2 / A * (1 - np.exp(-A * t)), abs=1e-12)
+    t = r.t[r.t > tc] - tc
+    assert r.ydot[r.t > tc] == pytest.approx(w2 / A * (1 - np.exp(-A * t)), abs=1e-12)
 
 
 def test_sinusoidal_drive_sticks_only_while_the_voltage_is_below_breakaway():
@@ -151,7 +151,7 @@ def test_sinusoidal_drive_sticks_only_while_the_voltage_is_below_breakaway():
     k = np.arange(8000)
     u = 2.0 * FC * np.sin(1.5 * k * ts)
     r = open_loop_response(u, ts)
-    rest = r["ydot"] == 0.0
+    rest = r.ydot == 0.0
     stays = rest[:-1] & rest[1:]
     assert stays.sum() > 500  # stuck intervals at the reversals
     assert np.all(np.abs(u[stays]) <= FC)
@@ -161,7 +161,7 @@ def test_sinusoidal_drive_sticks_only_while_the_voltage_is_below_breakaway():
 
 def test_saturation_at_10_volts():
     r = open_loop_response(np.array([25.0, -30.0, 3.0]), 1e-3)
-    assert r["u"].tolist() == [10.0, -10.0, 3.0]
+    assert r.u.tolist() == [10.0, -10.0, 3.0]
 
 
 # ----------------------------------------------------------------- smooth / bristle models

@@ -50,19 +50,19 @@ def plot_signals(t, signals: dict, ax=None, ylabel: str = "", title: str | None 
     return lines
 
 
-def plot_stick_slip(response: dict, ax=None, static_V: float | None = None, title: str | None = None,
+def plot_stick_slip(response, ax=None, static_V: float | None = None, title: str | None = None,
                     legend_kw: dict | None = None):
     """Applied voltage and velocity of an open-loop run, with the stuck intervals shaded.
 
-    ``response`` is the dict of :func:`npid_lib.servo.open_loop_response`. ``legend_kw`` is
+    ``response`` is an :class:`~npid_lib.servo.plant.OpenLoopResponse`. ``legend_kw`` is
     passed to the legend (default ``{"loc": "upper right"}``).
     """
     legend_kw = dict(legend_kw) if legend_kw is not None else {"loc": "upper right"}
     with style_context():
         ax = new_axes(ax, (7.6, 3.6), layout="constrained")
-        t, u = response["t"][:-1], response["u"]
-        v = response["ydot"][:-1]
-        stuck = (v == 0.0) & (response["ydot"][1:] == 0.0)
+        t, u = response.t[:-1], response.u
+        v = response.ydot[:-1]
+        stuck = (v == 0.0) & (response.ydot[1:] == 0.0)
         art = shade(ax, t, stuck, STUCK_COLOR, r"stuck ($\dot y = 0$)")
         art += ax.plot(t, v, color=RUN_COLOR, label=r"$\dot y$ [rad/s]")
         ax.set_xlabel("t [s]")

@@ -299,8 +299,29 @@ def friction_levels(servo: ServoParams, friction: bool = True) -> tuple[float, f
     return servo.coulomb_V, servo.static_V
 
 
+@dataclass
+class OpenLoopResponse:
+    """The servo's response to a held voltage sequence (no controller).
+
+    Attributes
+    ----------
+    t : (N + 1,) [s]
+        Sample instants, including the final one.
+    ydot, y, int_y : (N + 1,)
+        Velocity [rad/s], position [rad] and int y [rad s] at those instants.
+    u : (N,)
+        The applied (saturated) voltage over each sample [V].
+    """
+
+    t: np.ndarray
+    ydot: np.ndarray
+    y: np.ndarray
+    int_y: np.ndarray
+    u: np.ndarray
+
+
 def open_loop_response(u, ts: float, servo: ServoParams | None = None, *, friction: bool = True,
-                       x0=(0.0, 0.0, 0.0)) -> dict:
+                       x0=(0.0, 0.0, 0.0)) -> OpenLoopResponse:
     """The servo's response to a sampled voltage sequence held between samples (no controller).
 
     Parameters
@@ -318,9 +339,7 @@ def open_loop_response(u, ts: float, servo: ServoParams | None = None, *, fricti
 
     Returns
     -------
-    dict
-        ``t`` (N + 1,) [s]; ``ydot`` [rad/s], ``y`` [rad], ``int_y`` [rad s] at the sample
-        instants (including the final one); ``u`` the applied (saturated) voltage (N,) [V].
+    OpenLoopResponse
     """
     servo = ServoParams() if servo is None else servo
     u = _checks.finite_array("u", u).ravel()
@@ -334,7 +353,7 @@ def open_loop_response(u, ts: float, servo: ServoParams | None = None, *, fricti
     model = FRICTION_MODELS.index(servo.friction_model) if friction else 0
     _open_loop(us, ts, servo.a0 + servo.b * servo.viscous, servo.b, fc, fs, servo.smooth_velocity,
                servo.lugre_sigma0, servo.lugre_sigma1, model, servo.substeps, x0[0], x0[1], x0[2], out)
-    return {"t": ts * np.arange(u.size + 1), "ydot": out[0], "y": out[1], "int_y": out[2], "u": us}
+    return OpenLoopResponse(t=ts * np.arange(u.size + 1), ydot=out[0], y=out[1], int_y=out[2], u=us)
 
 
 @numba.njit(cache=True)

@@ -60,10 +60,10 @@ def test_open_loop_matches_solve_ivp_with_events():
         x = reference_interval(x, uk, ts, FC, FC, A, B)
         ys.append(x[1])
         vs.append(x[0])
-    assert np.max(np.abs(ours["y"] - ys)) < 1e-10  # rad
-    assert np.max(np.abs(ours["ydot"] - vs)) < 1e-9  # rad/s
+    assert np.max(np.abs(ours.y - ys)) < 1e-10  # rad
+    assert np.max(np.abs(ours.ydot - vs)) < 1e-9  # rad/s
     # the run holds stuck intervals (the servo rests around each reversal of u)
-    assert np.sum(ours["ydot"] == 0.0) > 100
+    assert np.sum(ours.ydot == 0.0) > 100
 
 
 def test_answer_does_not_depend_on_subdividing_the_interval():
@@ -116,7 +116,7 @@ def test_above_breakaway_it_moves_as_the_closed_form_says():
 def test_stiction_above_coulomb_needs_a_kick_then_keeps_sliding():
     servo = S.replace(static_ratio=1.5)
     u = np.full(1000, 1.2 * FC)  # between Coulomb and static
-    assert np.all(open_loop_response(u, 1e-3, servo)["y"] == 0.0)
+    assert np.all(open_loop_response(u, 1e-3, servo).y == 0.0)
     moving = open_loop_response(u, 1e-3, servo, x0=(0.5, 0.0, 0.0))
     assert np.all(moving.ydot > 0.0)  # once sliding, only Coulomb friction opposes
 
@@ -169,13 +169,13 @@ def test_lugre_and_tanh_models_converge_and_resemble_coulomb():
     ts = 1e-3
     k = np.arange(6000)
     u = 2.0 * FC * np.sin(1.5 * k * ts)
-    coul = open_loop_response(u, ts)["y"]
+    coul = open_loop_response(u, ts).y
     span = np.ptp(coul)
     for model in ("lugre", "tanh"):
-        fine = open_loop_response(u, ts, S.replace(friction_model=model, substeps=200))["y"]
-        default = open_loop_response(u, ts, S.replace(friction_model=model))["y"]
+        fine = open_loop_response(u, ts, S.replace(friction_model=model, substeps=200)).y
+        default = open_loop_response(u, ts, S.replace(friction_model=model)).y
         assert np.max(np.abs(default - fine)) < 1e-3 * span  # sub-step convergence
         assert np.max(np.abs(fine - coul)) < 0.05 * span  # same physics, smoothed
     # LuGre sticks too: below breakaway it only creeps by the bristle deflection F / sigma0
-    creep = open_loop_response(np.full(2000, 0.9 * FC), ts, S.replace(friction_model="lugre"))["y"]
+    creep = open_loop_response(np.full(2000, 0.9 * FC), ts, S.replace(friction_model="lugre")).y
     assert np.max(np.abs(creep)) < 5 * 0.9 * FC / S.lugre_sigma0

@@ -420,6 +420,27 @@ def changed_pixels(a: bytes, b: bytes) -> int:
     return int((ia != ib).any(axis=-1).sum())
 
 
+def drag_handle(page, slider, handle, fraction: float) -> None:
+    """Drag a slider's handle with the mouse by ``fraction`` of the slider's track, to the right."""
+    box = handle.bounding_box()
+    track = slider.locator(".noUi-target").first.bounding_box()
+    x0, y0 = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    page.mouse.move(x0 + track["width"] * fraction, y0, steps=8)
+    page.mouse.up()
+
+
+def screenshots_after(page, canvas, shots: Path, settle_ms: int) -> bytes:
+    """After a slider move: wait ``settle_ms`` for the last repaint, save the canvas, the dashboard and
+    the page into ``shots``, and return the canvas screenshot (PNG bytes) for :func:`changed_pixels`."""
+    page.wait_for_timeout(settle_ms)
+    after = canvas.screenshot(path=str(shots / "canvas-after.png"))
+    page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-after.png"))
+    page.screenshot(path=str(shots / "page.png"), full_page=False)
+    return after
+
+
 def readout_text(nb: "NotebookPage") -> str:
     """The text of the first dashboard readout on the page."""
     return nb.page.locator(READOUT_SELECTOR).first.inner_text()

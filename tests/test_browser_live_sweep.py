@@ -13,7 +13,7 @@ import re
 
 import pytest
 
-from browser_harness import READOUT_SELECTOR, browser, changed_pixels, jupyterlab, open_notebook, readout_text, report_timing  # noqa: F401 (fixtures)
+from browser_harness import READOUT_SELECTOR, browser, changed_pixels, drag_handle, jupyterlab, open_notebook, readout_text, report_timing, screenshots_after  # noqa: F401 (fixtures)
 
 NOTEBOOK = "12-live-sweep.ipynb"
 N_KEY_STEPS = 6
@@ -88,20 +88,11 @@ def test_live_sweep_in_browser(open_notebook, jupyterlab, record_property):
     assert _rms(readout_keys)[1] < _rms(readout0)[1], "more m1 should lower the RMS error here"
 
     # mouse: drag the handle a quarter of the track to the right (m1 up by about 2.5)
-    box = handle.bounding_box()
-    track = slider.locator(".noUi-target").first.bounding_box()
-    x0, y0 = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    page.mouse.move(x0, y0)
-    page.mouse.down()
-    page.mouse.move(x0 + track["width"] / 4, y0, steps=8)
-    page.mouse.up()
+    drag_handle(page, slider, handle, 1 / 4)
     m1_drag = float(readout_value.inner_text())
     assert m1_drag > m1 + 1.5, f"dragging moved m1 only to {m1_drag}"
     _wait_for_m1_in_readout(nb, m1_drag)
-    page.wait_for_timeout(800)  # let the last repaint land
-    after = canvas.screenshot(path=str(shots / "canvas-after.png"))
-    page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-after.png"))
-    page.screenshot(path=str(shots / "page.png"), full_page=False)
+    after = screenshots_after(page, canvas, shots, settle_ms=800)  # once the last repaint has landed
 
     changed = changed_pixels(before, after)
     assert changed > 2000, f"the figure hardly changed after moving m1 ({changed} pixels)"

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-from browser_harness import browser, changed_pixels, jupyterlab, open_notebook, readout_text, report_timing  # noqa: F401 (fixtures)
+from browser_harness import browser, changed_pixels, drag_handle, jupyterlab, open_notebook, readout_text, report_timing, screenshots_after  # noqa: F401 (fixtures)
 
 NOTEBOOK = "13-sector-explorer.ipynb"
 N_KEY_STEPS = 5
@@ -56,23 +56,14 @@ def test_sector_explorer_in_browser(open_notebook, jupyterlab, record_property):
     )
 
     # mouse: drag the handle a third of the track to the right
-    box = handle.bounding_box()
-    track = slider.locator(".noUi-target").first.bounding_box()
-    x0, y0 = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    page.mouse.move(x0, y0)
-    page.mouse.down()
-    page.mouse.move(x0 + track["width"] / 3, y0, steps=8)
-    page.mouse.up()
+    drag_handle(page, slider, handle, 1 / 3)
     value_drag = float(slider.locator(".widget-readout").inner_text())
     assert value_drag > value_keys + 5, f"dragging moved int e only to {value_drag}"
     page.wait_for_function(
         "(v) => document.querySelector('.npid-readout').innerText.includes('slice int e = ' + v + ' rad s')",
         arg=f"{value_drag:.3g}",
     )
-    page.wait_for_timeout(500)  # let the last repaint land
-    after = canvas.screenshot(path=str(shots / "canvas-after.png"))
-    page.locator(".npid-dashboard").first.screenshot(path=str(shots / "dashboard-after.png"))
-    page.screenshot(path=str(shots / "page.png"), full_page=False)
+    after = screenshots_after(page, canvas, shots, settle_ms=500)  # once the last repaint has landed
 
     changed = changed_pixels(before, after)
     assert changed > 500, f"the figure hardly changed after moving int e ({changed} pixels)"

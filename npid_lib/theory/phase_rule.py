@@ -18,9 +18,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .. import _checks
+from .segments import integrate_segment
 
 
 @dataclass(frozen=True)
@@ -139,13 +139,8 @@ def simulate_phase_rule(
         ev_e.terminal = ev_v.terminal = True
         ev_e.direction = -np.sign(y[0]) if y[0] != 0 else -np.sign(y[1])
         ev_v.direction = -np.sign(y[1]) if y[1] != 0 else np.sign(y[0])
-        sol = solve_ivp(rhs, (t0, t_end), y, method="DOP853", events=[ev_e, ev_v], dense_output=True,
-                        rtol=rtol, atol=atol)
-        if not sol.success and sol.status != 1:
-            raise RuntimeError(f"solve_ivp failed: {sol.message}")
+        sol, mask, last = integrate_segment(rhs, t0, t_end, y, [ev_e, ev_v], t_eval, rtol, atol)
         t1 = sol.t[-1]
-        last = sol.status == 0
-        mask = (t_eval >= t0) & ((t_eval < t1) | (last & (t_eval <= t1)))
         if np.any(mask):
             z = sol.sol(t_eval[mask])
             ts.append(t_eval[mask]); es.append(z[0]); vs.append(z[1]); ks.append(np.full(mask.sum(), kp))

@@ -41,6 +41,12 @@ class Reference:
 
     #: Frequency [rad/s] of a periodic reference (used for the residual of Table 2), else None.
     freq: float | None = None
+    #: (parameter, check) pairs that the dataclass references apply on construction (``_checks``).
+    _CHECKS: tuple = ()
+
+    def __post_init__(self) -> None:
+        for name, check in self._CHECKS:
+            check(name, getattr(self, name))
 
     def states(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -106,11 +112,8 @@ class Sinusoid(Reference):
     phase: float = 0.0
     offset: float = 0.0
 
-    def __post_init__(self) -> None:
-        _checks.nonnegative("amplitude", self.amplitude)
-        _checks.positive("freq", self.freq)
-        _checks.finite_scalar("phase", self.phase)
-        _checks.finite_scalar("offset", self.offset)
+    _CHECKS = (("amplitude", _checks.nonnegative), ("freq", _checks.positive), ("phase", _checks.finite_scalar),
+               ("offset", _checks.finite_scalar))
 
     def states(self, t):
         t = np.asarray(t, dtype=float)
@@ -142,10 +145,7 @@ class Step(Reference):
     t0: float = 0.0
     initial: float = 0.0
 
-    def __post_init__(self) -> None:
-        _checks.finite_scalar("amplitude", self.amplitude)
-        _checks.nonnegative("t0", self.t0)
-        _checks.finite_scalar("initial", self.initial)
+    _CHECKS = (("amplitude", _checks.finite_scalar), ("t0", _checks.nonnegative), ("initial", _checks.finite_scalar))
 
     def states(self, t):
         t = np.asarray(t, dtype=float)
@@ -176,9 +176,7 @@ class Ramp(Reference):
     rate: float
     initial: float = 0.0
 
-    def __post_init__(self) -> None:
-        _checks.finite_scalar("rate", self.rate)
-        _checks.finite_scalar("initial", self.initial)
+    _CHECKS = (("rate", _checks.finite_scalar), ("initial", _checks.finite_scalar))
 
     def states(self, t):
         t = np.asarray(t, dtype=float)

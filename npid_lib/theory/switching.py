@@ -26,9 +26,9 @@ from __future__ import annotations
 from typing import Optional
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .ideal_loop import IdealLoop
+from .segments import integrate_segment
 
 
 def _boundary_rate(loop: IdealLoop, i: int, x, e, xdd, coeffs) -> tuple[float, float]:
@@ -187,13 +187,9 @@ def integrate_switched(loop: IdealLoop, x0: np.ndarray, t_end: float, t_eval: np
     while t0 < t_end:
         mode = Mode(loop, loop.allowed(side), sliding)
         events = _segment_events(loop, mode, side)
-        sol = solve_ivp(lambda t, x, mode=mode: loop.field(t, x, mode.at(t, x))[0], (t0, t_end), x,
-                        method="DOP853", events=events or None, dense_output=True, rtol=rtol, atol=atol)
-        if not sol.success and sol.status != 1:
-            raise RuntimeError(f"solve_ivp failed: {sol.message}")
+        sol, mask, last = integrate_segment(lambda t, x, mode=mode: loop.field(t, x, mode.at(t, x))[0], t0, t_end,
+                                            x, events or None, t_eval, rtol, atol)
         t1 = sol.t[-1]
-        last = sol.status == 0
-        mask = (t_eval >= t0) & ((t_eval < t1) | (last & (t_eval <= t1)))
         if np.any(mask):
             samples.append((t_eval[mask], sol.sol(t_eval[mask]).T, mode))
         if last:

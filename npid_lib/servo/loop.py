@@ -29,10 +29,10 @@ import numpy as np
 
 from .. import _checks
 from ..paper import published
-from ..theory.references import Reference, Sinusoid
-from .controller import ControllerParams, control_law
+from ..theory.references import Reference
+from .controller import control_law
 from .metrics import METRIC_KEYS, window_metrics
-from .plant import FRICTION_MODELS, ServoParams, friction_levels, propagate, propagate_smooth
+from .plant import FRICTION_MODELS, friction_levels, propagate, propagate_smooth
 from .settings import RunSettings
 
 # rows of the kernel's output array

@@ -7,4 +7,5 @@
 * :mod:`.regulator` - simulate: the ideal continuous-time NPID loop (Theorems 1 and 2), built on
   :mod:`.ideal_loop` (its right-hand side) and :mod:`.switching` (crossings and Filippov sliding).
 * :mod:`.phase_rule` - the phase-based rule of Eqn (3) on a mass-spring-damper.
+* :mod:`.segments` - one solve_ivp segment up to its first event, shared by the switched simulators.
 """

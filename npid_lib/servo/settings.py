@@ -21,6 +21,7 @@ This module is numerical only; it draws nothing.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, fields, replace
 
@@ -49,6 +50,12 @@ CONTROLLER_FIELDS = tuple(f.name for f in fields(ControllerParams))
 SERVO_FIELDS = ("u_max",)
 #: Flat keywords that describe the default sinusoid reference.
 SINUSOID_FIELDS = ("freq", "amplitude")
+
+
+@functools.lru_cache(maxsize=1)
+def _defaults() -> "RunSettings":
+    """The default settings, built once (frozen, so one instance serves every run)."""
+    return RunSettings()
 
 
 def _ms(ts: float) -> str:
@@ -162,7 +169,7 @@ class RunSettings:
         ValueError
             Naming an unknown keyword, or a setting its part refuses.
         """
-        base = cls() if base is None else base
+        base = _defaults() if base is None else base
         if not isinstance(base, RunSettings):
             raise ValueError(f"settings: expected a RunSettings, got {type(base).__name__}")
         own = {f.name for f in fields(cls)}

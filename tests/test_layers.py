@@ -9,6 +9,7 @@ a layer below it)::
     symbolic     maths: sympy derivations
     servo        maths: plant, controller, loop, metrics (numba)
     experiments  maths: Section 6 experiments, live-sweep numbers
+    coursework   maths: the exercises' answers and their checks (right / not yet + hint)
     plots        matplotlib
     widgets      ipywidgets dashboards
     reproduce    experiments + plots -> files
@@ -36,10 +37,10 @@ DEFAULT_ROOT = Path(__file__).resolve().parents[1] / "npid_lib"
 ROOT = Path(os.environ.get("NPID_LAYER_ROOT") or DEFAULT_ROOT).resolve()
 
 #: Layers, lowest first.
-LAYERS = ("_checks", "paper", "theory", "symbolic", "servo", "experiments",
+LAYERS = ("_checks", "paper", "theory", "symbolic", "servo", "experiments", "coursework",
           "plots", "widgets", "reproduce", "cli")
 #: The base and maths layers: numbers only, importable without any GUI stack.
-MATHS = ("_checks", "paper", "theory", "symbolic", "servo", "experiments")
+MATHS = ("_checks", "paper", "theory", "symbolic", "servo", "experiments", "coursework")
 
 # What the maths layers must never import ("{pkg}" is the package's own name), and why.
 MATHS_FORBIDDEN = {

@@ -8,6 +8,7 @@ Modules
 ``experiments``  Figures 4-7 and Table 2 of Section 6, simulated
 ``servo``        the simulated SRV-02B: tracking, stick-slip, signals
 ``theory``       the theory notebooks' curves (phase rule, Lyapunov function, error norm)
+``augmentation`` notebook 05's state panels of ideal-loop runs (integral control)
 ``live_sweep``   the live sweep's figure (:class:`~npid_lib.plots.live_sweep.LiveSweepArtists`)
 
 Conventions of every helper

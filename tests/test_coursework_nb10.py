@@ -53,7 +53,8 @@ def test_10_2_is_the_quadratic_form_over_the_norm(capsys):
     assert sp.simplify(exercise("10.2").expected() - by_hand) == 0
     assert check("10.2", by_hand)
     _not_yet_without_answer(capsys, "10.2", e * (q22 + 2 * q12 * r))  # forgot the norm
-    _not_yet_without_answer(capsys, "10.2", e * (q22 + q12 * r) / sp.sqrt(1 + r ** 2))  # no factor 2
+    no_factor_2 = e * (q22 + q12 * r) / sp.sqrt(1 + r ** 2)
+    _not_yet_without_answer(capsys, "10.2", no_factor_2)
 
 
 def test_10_3_commands_spread_without_friction(capsys):

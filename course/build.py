@@ -90,8 +90,7 @@ def _test_cells(nb_path: Path) -> int:
 
 def grade_check() -> list[dict]:
     """Autograde the solutions and the blank editions; write and check build/course/grades.json."""
-    if not (ROOT / "release" / ASSIGNMENT).is_dir():
-        assignments()
+    assignments()  # always from the current sources (a stale gradebook would not match them)
     for student in STUDENTS:
         folder = ROOT / "submitted" / student / ASSIGNMENT
         if folder.exists():

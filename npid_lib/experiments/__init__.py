@@ -7,10 +7,11 @@
 ``table2``             Table 2: the friction residual, and its dependence on the reference
 ``sensitivity``        the headline numbers against each unstated assumption
 ``effective_gain``     why the reduction is below proportional
+``no_friction``        what NPID buys without friction: the ideal k1 = m1 law beside Eqn (35)
 ``live_sweep``         the numbers behind the live-sweep dashboard (notebook 12)
 =====================  ===========================================================
 
-The public names of the first six are gathered here (``from npid_lib import experiments as ex;
+The public names of the first seven are gathered here (``from npid_lib import experiments as ex;
 ex.table2()``), with :func:`~npid_lib.servo.metrics.chatter_index`; ``live_sweep`` is imported
 as a module.
 """
@@ -21,6 +22,8 @@ from .choices import (AMPLITUDE_RAD, DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_
 from .effective_gain import EffectiveGain, effective_gain, effective_gain_ratio
 from .figure4 import Figure4Runs, figure4_runs
 from .figures5_7 import Figure5Sweep, figure5_comparison, figure5_sweep, m1_axis
+from .no_friction import (ContinuousComparison, NoFrictionComparison, continuous_ideal_loop, k1_breakdown,
+                          no_friction_comparison, no_friction_runs)
 from .sensitivity import SENSITIVITY_PARAMETERS, Sensitivity, all_sensitivities, default_value, sensitivity
 from .table2 import (ResidualMap, Table2Result, paper_table2, table2, table2_amplitude_dependence,
                      table2_frequency_dependence)
@@ -31,5 +34,6 @@ __all__ = [
     "TABLE2_FREQ_RAD_S", "EffectiveGain", "effective_gain", "effective_gain_ratio", "Figure4Runs", "figure4_runs",
     "Figure5Sweep", "figure5_comparison", "figure5_sweep", "m1_axis", "SENSITIVITY_PARAMETERS", "Sensitivity",
     "all_sensitivities", "default_value", "sensitivity", "ResidualMap", "Table2Result", "paper_table2", "table2",
-    "table2_amplitude_dependence", "table2_frequency_dependence", "chatter_index",
+    "table2_amplitude_dependence", "table2_frequency_dependence", "chatter_index", "ContinuousComparison",
+    "NoFrictionComparison", "continuous_ideal_loop", "k1_breakdown", "no_friction_comparison", "no_friction_runs",
 ]

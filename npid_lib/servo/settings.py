@@ -136,6 +136,9 @@ class RunSettings:
             raise ValueError(f"ts: expected a sample period of at most {_ms(MAX_TS_S)} (the closed-loop poles "
                              f"reach 24 rad/s), got ts = {_ms(ts)}")
         ratio = duration / ts
+        if not math.isfinite(ratio):  # ts = 1e-320: refused before int() overflows
+            raise ValueError(f"duration, ts: expected at most {MAX_SAMPLES} samples, got duration = {duration:g} s "
+                             f"and ts = {ts:g} s (duration / ts = {ratio:g})")
         n = int(round(ratio))
         if n < 2:
             raise ValueError(f"duration, ts: expected a run of at least 2 samples, got duration = {duration:g} s "

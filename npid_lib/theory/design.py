@@ -14,6 +14,8 @@ This module is numerical only (numpy and scipy); it draws nothing.
 """
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -22,6 +24,27 @@ import scipy.linalg
 
 from .. import _checks
 from ..paper import srv02b
+
+#: Largest relative Lyapunov residual accepted: ||A_L' P + P A_L + Q_L||_F <= 1e-8 ||Q_L||_F.
+#: A backward-stable solver leaves about n u ||A_L|| ||P|| / ||Q_L|| (u = 1.1e-16), under 1e-10
+#: for the SRV-02B (1e-11); 1e-8 leaves two orders of margin and still catches a solver that
+#: failed (a residual of order 1).
+LYAPUNOV_RESIDUAL_TOL = 1e-8
+#: Largest estimated relative error of P accepted (first-order bound u (2 ||A_L|| ||P|| + ||Q_L||)
+#: / (sep(A_L) ||P||), Frobenius norms): the report prints P to 6 significant figures. The
+#: SRV-02B design is at 2e-11.
+P_ERROR_TOL = 1e-6
+#: Unit roundoff of float64.
+_U = float(np.finfo(float).eps) / 2
+#: Largest n for which sep(A_L) is computed exactly (smallest singular value of the n^2 x n^2
+#: Lyapunov operator); above it the lower bound ||P|| / ||Q_L|| of 1/sep is used.
+_EXACT_SEP_MAX_N = 12
+_RESCALE = "rescale the plant (its time or state units) so that the entries of A, B, K0 and Q_L are near 1"
+
+
+class NumericalDesignError(ValueError):
+    """The design's numbers cannot be trusted in floating point (overflow, bad scaling, an
+    ill-conditioned Lyapunov equation); the message names the quantity and says what to do."""
 
 
 @dataclass(frozen=True)
@@ -56,9 +79,27 @@ class NPIDDesign:
     Raises
     ------
     ValueError
-        Naming the parameter: wrong shapes, NaN or infinite entries, K0 that does not
-        stabilise (the closed-loop poles are listed), Q_L not symmetric positive definite,
-        no high-gain term, coinciding state indices.
+        Naming the parameter: wrong shapes, entries that are not real finite numbers
+        (strings, booleans, None, integers beyond the float range are refused), B or C all
+        zeros, K0 that does not stabilise (the closed-loop poles are listed), Q_L not
+        symmetric positive definite, no high-gain term, coinciding state indices.
+    NumericalDesignError
+        (a ``ValueError``) when the computed design cannot be trusted: A - B K0, P, Q_k or
+        C P B overflow; P fails its verification. Every P is verified before it is kept:
+        finite, the relative residual ||A_L' P + P A_L + Q_L||_F / ||Q_L||_F at most
+        :data:`LYAPUNOV_RESIDUAL_TOL` (1e-8), the estimated relative error (a first-order
+        bound from sep(A_L), the conditioning of the Lyapunov equation) at most
+        :data:`P_ERROR_TOL` (1e-6), and positive definite beyond that error. A badly scaled
+        plant or closed-loop poles nearly on the imaginary axis fail these; the message says
+        so and what to change.
+
+    Notes
+    -----
+    The Lyapunov equation is solved for Q_L scaled by a power of 2 to unit size (exact in
+    floating point; the result is bit for bit the unscaled one in the normal range) and P
+    scaled back, so that a Q_L of 1e300 neither overflows inside the solver nor loses P.
+    :attr:`P_relative_error` holds the error estimate; :attr:`cpb_tolerance` the resulting
+    uncertainty of C P B.
     """
 
     def __init__(
@@ -72,6 +113,13 @@ class NPIDDesign:
         velocity_index: int = 0,
         position_index: int = 1,
     ) -> None:
+        # Overflow and the solvers' warnings become the checks below, never warnings on stderr.
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            self._build(A, B, C, K0, K_high, Q_L, velocity_index, position_index)
+
+    def _build(self, A, B, C, K0, K_high, Q_L, velocity_index, position_index) -> None:
+        """Check the arguments, then compute and verify the design (see the class docstring)."""
         A = _checks.square_matrix("A", A)
         n = A.shape[0]
         B = _checks.column("B", B, n)
@@ -86,7 +134,7 @@ class NPIDDesign:
             if not np.any(k):
                 raise ValueError(f"K_high[{i}]: expected a nonzero high-gain direction, got all zeros")
         Q_L = np.eye(n) if Q_L is None else _checks.square_matrix("Q_L", Q_L, n)
-        if not np.allclose(Q_L, Q_L.T, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(Q_L).max())):
+        if not np.allclose(Q_L, Q_L.T, rtol=1e-12, atol=1e-12 * np.abs(Q_L).max()):
             raise ValueError("Q_L: expected a symmetric matrix, got one with Q_L != Q_L^T")
         eig_QL = np.linalg.eigvalsh(Q_L)
         if eig_QL.min() <= 0:
@@ -99,32 +147,65 @@ class NPIDDesign:
             raise ValueError(
                 f"velocity_index, position_index: expected two different state entries, got {velocity_index} for both"
             )
-        if np.allclose(C, 0):
+        if not np.any(C):
             raise ValueError("C: expected a nonzero output row, got all zeros")
+        if not np.any(B):
+            raise ValueError("B: expected a nonzero input column, got all zeros (no input: "
+                             "Q_k = K' B' P + P B K would vanish)")
 
         self.A, self.B, self.C, self.K0, self.K_high, self.Q_L = A, B, C, K0, K_high, Q_L
         self.n = n
         #: A_L = A - B K0, Eqn (12).
         self.A_L = A - B @ K0
-        poles = np.linalg.eigvals(self.A_L)
+        if not np.all(np.isfinite(self.A_L)):
+            raise NumericalDesignError(f"A - B K0: overflows the floating-point range "
+                                       f"(entries beyond {_checks.FLOAT_MAX:.3g}); {_RESCALE}")
+        try:
+            poles = np.linalg.eigvals(self.A_L)
+        except np.linalg.LinAlgError:
+            raise NumericalDesignError(f"A - B K0: its eigenvalues could not be computed; {_RESCALE}") from None
+        if not np.all(np.isfinite(poles)):
+            raise NumericalDesignError(f"A - B K0: its eigenvalues (the closed-loop poles) overflow the "
+                                       f"floating-point range; {_RESCALE}")
         self.closed_loop_poles = poles[np.lexsort((poles.imag, poles.real))]
+        norm_AL = _norm(self.A_L)
         if np.any(self.closed_loop_poles.real >= 0):
-            raise ValueError(
-                "K0: expected a gain that stabilises A - B K0, got closed-loop poles "
-                f"{_fmt_poles(self.closed_loop_poles)}"
-            )
-        #: P solving A_L' P + P A_L = -Q_L, Eqn (13).
-        P = scipy.linalg.solve_continuous_lyapunov(self.A_L.T, -Q_L)
-        self.P = 0.5 * (P + P.T)
+            message = ("K0: expected a gain that stabilises A - B K0, got closed-loop poles "
+                       f"{_fmt_poles(self.closed_loop_poles)}")
+            rounding = 1e-12 * norm_AL
+            near = [p for p in self.closed_loop_poles if p.real >= 0 and abs(p.real) <= rounding]
+            if near:
+                message += (f"; {len(near)} of them within rounding error (1e-12 ||A_L|| = {rounding:.3g}) of the "
+                            "imaginary axis, where their sign cannot be resolved: if A - B K0 should be stable, "
+                            + _RESCALE)
+            raise ValueError(message)
+        #: P solving A_L' P + P A_L = -Q_L, Eqn (13), verified (see the class docstring).
+        self.P, self.P_relative_error = _lyapunov(self.A_L, Q_L, self.closed_loop_poles)
         #: Q_ki = K_i' B' P + P B K_i, Eqn (16), unscaled.
         self.Q_k_raw = [k.T @ B.T @ self.P + self.P @ B @ k for k in K_high]
+        for i, q in enumerate(self.Q_k_raw):
+            if not np.all(np.isfinite(q)):
+                raise NumericalDesignError(f"Q_k[{i}]: K_{i + 1}' B' P + P B K_{i + 1} overflows the floating-point "
+                                           f"range; {_RESCALE}")
+            if not np.any(q):
+                raise NumericalDesignError(f"Q_k[{i}]: K_{i + 1}' B' P + P B K_{i + 1} underflows to zero; {_RESCALE}")
         #: Q_ki scaled to spectral norm 1, as printed in Eqn (34).
-        self.Q_k = [q / np.linalg.norm(q, 2) if np.any(q) else q.copy() for q in self.Q_k_raw]
+        self.Q_k = [_unit_norm(q) for q in self.Q_k_raw]
+        cpb = float((C @ self.P @ B).item())
+        if not math.isfinite(cpb):
+            raise NumericalDesignError(f"C P B: overflows the floating-point range; {_RESCALE}")
+        #: Uncertainty of C P B from the error of P and the rounding of the product: |C P B| below
+        #: it cannot be told from 0, and Proposition 3 is then not claimed.
+        self.cpb_tolerance = float(max(self.P_relative_error, 4 * n * _U) * np.linalg.norm(C, 2)
+                                   * np.linalg.norm(self.P, 2) * np.linalg.norm(B, 2))
 
     # ------------------------------------------------------------------ constructors
     @classmethod
     def from_statespace(cls, sys, K0, K_high, Q_L=None, velocity_index: int = 0, position_index: int = 1):
         """Build from a python-control ``StateSpace``; it must be SISO and strictly proper (D = 0)."""
+        if not all(hasattr(sys, a) for a in ("A", "B", "C", "D", "ninputs", "noutputs", "isdtime")):
+            raise ValueError(f"sys: expected a python-control StateSpace (control.ss(A, B, C, D)), "
+                             f"got {type(sys).__name__}")
         if sys.ninputs != 1 or sys.noutputs != 1:
             raise ValueError(
                 f"sys: expected a single-input single-output plant, got {sys.ninputs} inputs and {sys.noutputs} outputs"
@@ -143,8 +224,8 @@ class NPIDDesign:
 
     @property
     def friction_compensation(self) -> bool:
-        """Proposition 3: True when C P B > 0."""
-        return self.cpb > 0
+        """Proposition 3: True when C P B > 0, beyond its rounding uncertainty :attr:`cpb_tolerance`."""
+        return self.cpb > self.cpb_tolerance
 
     # ------------------------------------------------------------------ switch function
     def switching_matrix(self, k: int = 0, scaled: bool = True) -> np.ndarray:
@@ -169,7 +250,7 @@ class NPIDDesign:
 
     def _states(self, x) -> np.ndarray:
         x = _checks.finite_array("x", x)
-        if x.shape[-1] != self.n:
+        if x.ndim == 0 or x.shape[-1] != self.n:
             raise ValueError(f"x: expected states with last dimension {self.n}, got shape {x.shape}")
         return x
 
@@ -242,7 +323,8 @@ class NPIDDesign:
                 roots = [(-b - s) / a, (-b + s) / a]
             elif abs(disc) <= tol * scale:
                 roots = [-b / a]
-        lines = [SectorLine(float(r), float(-1.0 / r)) for r in roots if r < 0]
+        with np.errstate(over="ignore", divide="ignore"):  # a slope of -1e-320: the e axis, not listed
+            lines = [SectorLine(float(r), float(-1.0 / r)) for r in roots if r < 0 and np.isfinite(-1.0 / r)]
         return sorted(lines, key=lambda ln: ln.time_to_arrive_s)
 
     def time_to_arrive(self, k: int = 0) -> list[float]:
@@ -319,6 +401,78 @@ def high_gain_coefficient(q1, m1: float, q0: float) -> np.ndarray:
     q1 = np.asarray(q1, dtype=float)
     pos = np.maximum(q1, 0.0)
     return m1 * pos / (pos + q0)
+
+
+def _norm(m: np.ndarray) -> float:
+    """Frobenius norm without overflow or underflow in the squares (inf only when the norm itself is)."""
+    big = float(np.abs(m).max())
+    if big == 0 or not math.isfinite(big):
+        return big
+    return big * float(np.linalg.norm(m / big, "fro"))
+
+
+def _unit_norm(q: np.ndarray) -> np.ndarray:
+    """q scaled to spectral norm 1 (through its largest entry first when the norm would overflow)."""
+    norm = np.linalg.norm(q, 2)
+    if np.isfinite(norm) and norm > 0:
+        return q / norm
+    q = q / np.abs(q).max()
+    return q / np.linalg.norm(q, 2)
+
+
+def _lyapunov(A_L: np.ndarray, Q_L: np.ndarray, poles: np.ndarray) -> tuple[np.ndarray, float]:
+    """P solving A_L' P + P A_L = -Q_L, verified, and the estimate of its relative error.
+
+    Solved for Q_L scaled by a power of 2 (exact) to unit size, then scaled back. Raises
+    NumericalDesignError naming P when the solution is not finite, does not solve the equation
+    to :data:`LYAPUNOV_RESIDUAL_TOL`, cannot be trusted to :data:`P_ERROR_TOL`, or is not
+    positive definite beyond that error.
+    """
+    n = A_L.shape[0]
+    exponent = 1 - math.frexp(float(np.abs(Q_L).max()))[1]
+    scale = math.ldexp(1.0, min(max(exponent, -1000), 1000))  # 2^k, itself a finite float
+    Q = Q_L * scale
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            P = scipy.linalg.solve_continuous_lyapunov(A_L.T, -Q)
+        except (ValueError, np.linalg.LinAlgError, scipy.linalg.LinAlgError):
+            P = np.full_like(Q, np.nan)
+    solver_warned = any(issubclass(w.category, RuntimeWarning) for w in caught)
+    poles_txt = _fmt_poles(poles)
+    if not np.all(np.isfinite(P)):
+        raise NumericalDesignError(f"P: the Lyapunov solver returned non-finite entries (overflow) for closed-loop "
+                                   f"poles {poles_txt}; {_RESCALE}")
+    norm_P, norm_Q, norm_A = _norm(P), _norm(Q), _norm(A_L)
+    residual = _norm(A_L.T @ P + P @ A_L + Q) / norm_Q
+    asymmetry = _norm(P - P.T) / norm_P if norm_P > 0 else math.inf
+    if not residual <= LYAPUNOV_RESIDUAL_TOL or not asymmetry <= LYAPUNOV_RESIDUAL_TOL:
+        raise NumericalDesignError(
+            f"P: the computed P does not solve A_L' P + P A_L = -Q_L (relative residual {residual:.2g}, "
+            f"asymmetry {asymmetry:.2g}, tolerance {LYAPUNOV_RESIDUAL_TOL:g}); {_RESCALE}")
+    P = 0.5 * (P + P.T)
+    if n <= _EXACT_SEP_MAX_N:
+        eye = np.eye(n)
+        sep = float(scipy.linalg.svdvals(np.kron(eye, A_L.T) + np.kron(A_L.T, eye))[-1])
+    else:
+        sep = norm_Q / norm_P
+    error = _U * (2.0 * norm_A * norm_P + norm_Q) / (sep * norm_P) if sep > 0 else math.inf
+    if not error <= P_ERROR_TOL or solver_warned:
+        raise NumericalDesignError(
+            f"P: the Lyapunov equation A_L' P + P A_L = -Q_L is too ill-conditioned to trust P (estimated "
+            f"relative error {error:.2g}, tolerance {P_ERROR_TOL:g}): the closed-loop poles {poles_txt} are too "
+            f"close to the imaginary axis (or to each other's mirror image) for the size of A_L "
+            f"(||A_L|| = {norm_A:.3g}); move them further left with K0, or {_RESCALE}")
+    eig = np.linalg.eigvalsh(P)
+    if not eig.min() > max(error, 4 * n * _U) * eig.max():
+        raise NumericalDesignError(
+            f"P: expected a positive definite solution, got eigenvalues {_fmt_list(eig / scale)}, not positive "
+            f"beyond its estimated error {error:.2g}; {_RESCALE}")
+    P = P / scale
+    if not np.all(np.isfinite(P)):
+        raise NumericalDesignError(f"P: overflows the floating-point range (entries beyond "
+                                   f"{_checks.FLOAT_MAX:.3g}) for closed-loop poles {poles_txt}; {_RESCALE}")
+    return P, error
 
 
 def _fmt_list(values) -> str:

@@ -17,20 +17,27 @@ Figures are drawn on ``matplotlib.figure.Figure`` objects (Agg canvas, no pyplot
 command never touches the interactive backend. SVG files are reproducible: a fixed
 ``svg.hashsalt`` and no date in the metadata. Progress goes to stderr as a tqdm bar, the step
 just finished after the count.
+
+Every file is written whole or not at all: to a hidden temporary name in the same folder
+(``.figure4.svg.<pid>.part``), renamed over the final name (``os.replace``) only once complete.
+An interrupted or failed run leaves only complete files, and its exception carries a note
+(PEP 678) listing the files this run did not write (:data:`STEP_FILES` names them per step).
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
 import sys
 from pathlib import Path
-from typing import Callable, TextIO
+from typing import Callable, Iterator, TextIO
 
 from tqdm import tqdm
 
 import numpy as np
 
+from . import _checks
 from . import experiments as ex
 
 #: Salt for SVG element ids, so that SVG files do not change between runs.
@@ -44,12 +51,17 @@ def check_out_dir(out) -> Path:
     Raises
     ------
     ValueError
-        Naming ``--out`` when ``out`` is a file, cannot be created, or is not writable.
+        Naming ``--out`` when ``out`` is empty, is a file, cannot be created (a name too long,
+        no permission), or is not writable.
     """
+    if isinstance(out, str) and not out:
+        raise ValueError("--out: expected a folder name, got an empty string")
+    if not isinstance(out, (str, os.PathLike)):
+        raise ValueError(f"--out: expected a folder name, got {_checks.short(out)}")
     path = Path(out)
-    if path.exists() and not path.is_dir():
-        raise ValueError(f"--out: expected a folder, got the existing file {str(path)!r}")
     try:
+        if path.exists() and not path.is_dir():
+            raise ValueError(f"--out: expected a folder, got the existing file {str(path)!r}")
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ValueError(f"--out: cannot create folder {str(path)!r} ({exc.strerror or exc})") from None
@@ -62,6 +74,31 @@ def check_out_dir(out) -> Path:
     except OSError as exc:
         raise ValueError(f"--out: folder {str(path)!r} is not writable ({exc.strerror or exc})") from None
     return path
+
+
+#: Files completed by the running :func:`reproduce` (what an interrupted run did write).
+_written: list[Path] = []
+
+
+@contextlib.contextmanager
+def atomic_path(path: Path) -> Iterator[Path]:
+    """A temporary name beside ``path`` to write to; renamed to ``path`` when the block completes.
+
+    On any exception (a full disk, KeyboardInterrupt) the temporary file is removed and
+    ``path`` is left as it was. An OSError is raised again naming ``path`` itself.
+    """
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        if isinstance(exc, OSError):
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
+        raise
+    _written.append(path)
 
 
 def _plain(value):
@@ -80,14 +117,16 @@ def _plain(value):
 
 
 def write_json(path: Path, data: dict) -> Path:
-    """Write ``data`` as indented JSON (numpy converted; NaN as null)."""
-    path.write_text(json.dumps(_plain(data), indent=2) + "\n")
+    """Write ``data`` as indented JSON (numpy converted; NaN as null), whole or not at all."""
+    text = json.dumps(_plain(data), indent=2, allow_nan=False) + "\n"
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
     return path
 
 
 def write_csv(path: Path, header: list[str], rows: list[list]) -> Path:
-    """Write one header line and the rows (floats with 6 significant figures)."""
-    with path.open("w", newline="") as fh:
+    """Write one header line and the rows (floats with 6 significant figures), whole or not at all."""
+    with atomic_path(path) as tmp, tmp.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
         for row in rows:
@@ -96,13 +135,14 @@ def write_csv(path: Path, header: list[str], rows: list[list]) -> Path:
 
 
 def save_figure(fig, stem: Path) -> list[Path]:
-    """Save a Figure as ``stem.png`` and a reproducible ``stem.svg``."""
+    """Save a Figure as ``stem.png`` and a reproducible ``stem.svg``, each whole or not at all."""
     import matplotlib as mpl
 
     png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
-    fig.savefig(png, format="png", dpi=100, bbox_inches="tight", metadata={"Software": None})
-    with mpl.rc_context({"svg.hashsalt": SVG_HASHSALT}):
-        fig.savefig(svg, format="svg", bbox_inches="tight", metadata={"Date": None, "Creator": None})
+    with atomic_path(png) as tmp:
+        fig.savefig(tmp, format="png", dpi=100, bbox_inches="tight", metadata={"Software": None})
+    with mpl.rc_context({"svg.hashsalt": SVG_HASHSALT}), atomic_path(svg) as tmp:
+        fig.savefig(tmp, format="svg", bbox_inches="tight", metadata={"Date": None, "Creator": None})
     return [png, svg]
 
 
@@ -253,6 +293,20 @@ STEPS = (
     ("sensitivity", _sensitivity_step),
 )
 
+#: The files each step of :data:`STEPS` writes (28 in all), by its label.
+STEP_FILES = {
+    "figure4": ("figure4.png", "figure4.svg", "figure4.json", "figure4.csv"),
+    "figure5 sweep": ("figure5.json", "figure5.csv", "figure5_comparison.json", "figure5_comparison.csv"),
+    "figure5": ("figure5.png", "figure5.svg"),
+    "figure6": ("figure6.png", "figure6.svg"),
+    "figure7": ("figure7.png", "figure7.svg"),
+    "figure8": ("figure8.png", "figure8.svg"),
+    "table2": ("table2.json", "table2.csv", "table2.png", "table2.svg"),
+    "table2 vs reference": ("table2_frequency.json", "table2_frequency.csv", "table2_frequency.png",
+                            "table2_frequency.svg", "table2_amplitude.json", "table2_amplitude.csv"),
+    "sensitivity": ("sensitivity.json", "sensitivity.csv"),
+}
+
 
 def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[Path]:
     """Run every Section 6 experiment and write its figures and tables into ``out``.
@@ -270,14 +324,35 @@ def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[
     -------
     list of Path
         Every file written.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--out`` for a bad folder, before any work is done.
+    OSError, KeyboardInterrupt, ...
+        Whatever stops a run midway (a full disk names the file), with a note listing the
+        files of :data:`STEP_FILES` this run did not write. Files already written are complete;
+        no temporary file is left.
     """
+    progress = _checks.boolean("progress", progress)
     path = check_out_dir(out)
     store: dict = {}
     files: list[Path] = []
-    with tqdm(total=len(STEPS), desc="reproduce", unit="step", file=sys.stderr if stream is None else stream,
-              disable=not progress, mininterval=0.0, dynamic_ncols=True) as bar:
-        for label, fn in STEPS:
-            files += fn(path, store)
-            bar.set_postfix_str(label, refresh=False)
-            bar.update(1)
+    _written.clear()
+    try:
+        with tqdm(total=len(STEPS), desc="reproduce", unit="step", file=sys.stderr if stream is None else stream,
+                  disable=not progress, mininterval=0.0, dynamic_ncols=True) as bar:
+            for label, fn in STEPS:
+                files += fn(path, store)
+                bar.set_postfix_str(label, refresh=False)
+                bar.update(1)
+    except BaseException as exc:
+        expected = [name for label, _ in STEPS for name in STEP_FILES.get(label, ())]
+        done = {p.name for p in _written}
+        missing = [name for name in expected if name not in done]
+        if missing:
+            exc.add_note(f"{len(missing)} of {len(expected)} files not written by this run: {', '.join(missing)}")
+        raise
+    finally:
+        _written.clear()
     return files

@@ -3,10 +3,16 @@
 Writes every figure as PNG and SVG and every table as CSV and JSON into DIR (created if
 missing), with a progress bar on stderr; the module npid_lib.reproduce lists the files.
 Notebooks 09-11 draw the same results with the same library code.
+
+Each file is written whole or not at all (a temporary name, renamed when complete): an
+interrupted run (Ctrl-C, SIGTERM) or a full disk leaves only complete files and says on
+one line which files it did not write.
 """
 from __future__ import annotations
 
 import argparse
+import signal
+import threading
 
 
 def add_parser(sub) -> None:
@@ -20,6 +26,10 @@ def add_parser(sub) -> None:
     p.set_defaults(run=run)
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt  # SIGTERM stops the run like Ctrl-C: the files written stay whole
+
+
 def run(args: argparse.Namespace) -> int:
     import matplotlib
 
@@ -29,6 +39,17 @@ def run(args: argparse.Namespace) -> int:
     # Figures are drawn on Figure objects with the Agg canvas; the pyplot backend of the
     # process is not touched, but set Agg in case a helper falls back on pyplot.
     matplotlib.use("Agg")
-    files = reproduce(args.out, progress=not args.quiet)
+    in_main_thread = threading.current_thread() is threading.main_thread()  # signal.signal needs it
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
+    try:
+        files = reproduce(args.out, progress=not args.quiet)
+    except OSError as exc:  # a full disk, a folder removed midway: name the file and keep the note
+        err = ValueError(f"--out: cannot write {exc.filename or args.out!r}: {exc.strerror or exc}")
+        for note in getattr(exc, "__notes__", ()):
+            err.add_note(note)
+        raise err from None
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
     print(f"wrote {len(files)} files to {args.out}")
     return 0

@@ -7,13 +7,17 @@ Each command lives in its own module ``npid_lib.cli.<name>`` that defines
 
 Bad input anywhere (an argparse error, a ``ValueError`` from the library, an unreadable
 file) is reported as one line on stderr, ``npid <command>: error: <what>``, with exit
-status 2 and no traceback.
+status 2 and no traceback; the notes of the exception (PEP 678, e.g. the files an
+interrupted ``reproduce`` did not write) follow on the same line. Ctrl-C prints
+``npid <command>: interrupted`` (and those notes), exit status 130. Numerical warnings are
+never printed: each command checks its own results instead.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
 import sys
+import warnings
 
 #: Command modules, in the order ``--help`` lists them.
 COMMAND_MODULES = [
@@ -46,18 +50,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line(exc: BaseException) -> str:
+    """The message and notes of ``exc`` on one line, whatever they held."""
+    parts = [str(exc)] + [str(n) for n in getattr(exc, "__notes__", ())]
+    return "; ".join(" ".join(p.split()) for p in parts if p.strip())
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     command = next((a for a in argv if not a.startswith("-")), None)
-    prog = f"npid {command}" if command else "npid"
+    prog = f"npid {command}" if command in {m.rsplit('.', 1)[1] for m in COMMAND_MODULES} else "npid"
     try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        return int(args.run(args) or 0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # numpy's overflow warnings: results are checked
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            return int(args.run(args) or 0)
     except (UsageError, ValueError, OSError) as exc:
-        message = " ".join(str(exc).split())  # one line, whatever the message held
-        print(f"{prog}: error: {message}", file=sys.stderr)
+        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        notes = _one_line(exc)
+        print(f"{prog}: interrupted" + (f"; {notes}" if notes else ""), file=sys.stderr)
         return 130

@@ -4,15 +4,21 @@ Prints the steady-state metrics of the run (the window after --settle seconds, t
 whole reference periods): rms_error_rad, rms_command_V, max_command_V, residual_rad (RMS
 error left after removing the least-squares sinusoid at the reference frequency and a
 constant, as in Table 2) and high_gain_fraction. m1 = 0 is the linear PID of Section 6.
-Sensor noise is off unless --noise or --seed N is given.
+Sensor noise is off unless --noise or --seed N is given. A run whose metrics are not finite
+(the numbers overflowed, e.g. at --amplitude 1e200) prints nothing and names the flags
+likely responsible.
 """
 from __future__ import annotations
 
 import argparse
-import json
+import math
+import warnings
+
+import numpy as np
 
 from ..servo.metrics import METRIC_KEYS, METRIC_UNITS
 from ..servo.settings import RunSettings
+from .output import strict_json
 
 #: The defaults the flags show: those of the library's RunSettings, with the command's own
 #: reference frequency (2 rad/s: one whole period fits the 7 s window many times over).
@@ -77,14 +83,38 @@ def settings_from(args: argparse.Namespace) -> RunSettings:
     return settings
 
 
+#: The flags that can drive a run's numbers out of the float range, most likely first, with
+#: the ``args`` attribute each sets.
+_RANGE_FLAGS = (("--amplitude", "amplitude"), ("--m1", "m1"), ("--freq", "freq"), ("--q0", "q0"),
+                ("--duration", "duration"), ("--ts", "ts"), ("--settle", "settle"), ("--delay", "delay"))
+
+
+def likely_culprits(args: argparse.Namespace) -> list[str]:
+    """The numeric flags given values other than their defaults, most likely to overflow first."""
+    defaults = {"amplitude": DEFAULTS.amplitude, "m1": DEFAULTS.m1, "freq": DEFAULT_FREQ, "q0": DEFAULTS.q0,
+                "duration": DEFAULTS.duration, "ts": DEFAULTS.ts, "settle": DEFAULTS.settle,
+                "delay": DEFAULTS.controller.delay_samples}
+    return [f"{flag} {getattr(args, attr):g}" for flag, attr in _RANGE_FLAGS if getattr(args, attr) != defaults[attr]]
+
+
 def run(args: argparse.Namespace) -> int:
     settings = settings_from(args)
     from ..servo.loop import simulate  # the compiled simulator, loaded only when the command runs
     from ..servo.metrics import steady_state_metrics
 
-    metrics = steady_state_metrics(simulate(settings=settings))
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # overflow is reported below, as one line
+        metrics = steady_state_metrics(simulate(settings=settings))
+    bad = [k for k in METRIC_KEYS if not math.isfinite(metrics[k])]
+    if bad:
+        culprits = likely_culprits(args)
+        flags = ", ".join(c.split()[0] for c in culprits) or "the settings"
+        raise ValueError(
+            f"{flags}: the run's metrics are not finite ({', '.join(f'{k} = {metrics[k]}' for k in bad)}): its "
+            f"numbers overflowed{' with ' + ', '.join(culprits) if culprits else ''}; bring "
+            f"{'them' if len(culprits) > 1 else 'it'} nearer the default")
     if args.json:
-        print(json.dumps(metrics, indent=2))
+        print(strict_json(metrics))
     else:
         for k in METRIC_KEYS:
             print(f"{k:<20s} {metrics[k]:.6g} {METRIC_UNITS[k]}".rstrip())

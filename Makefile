@@ -13,8 +13,14 @@ NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with $(SANITIZE) -p no:ca
 
 venv: $(STAMP)
 
-# (Re)install whenever environment.txt or pyproject.toml change.
+# (Re)install whenever environment.txt or pyproject.toml change. The pins need Python 3.11 to
+# 3.13 (numpy 2.4 needs 3.11): checked first, in one line, before anything is installed.
 $(STAMP): environment.txt pyproject.toml
+	@py=$(BIN)/python; hint="make clean, then make $(or $(MAKECMDGOALS),venv) PYTHON=python3.12 (.venv was made with it)"; \
+	if ! test -x $$py; then py="$(PYTHON)"; hint="make $(or $(MAKECMDGOALS),venv) PYTHON=python3.12"; fi; \
+	v=$$($$py -c 'import sys; print("Python %d.%d" % sys.version_info[:2])' 2>/dev/null) || v="not found"; \
+	case "$$v" in "Python 3.11"|"Python 3.12"|"Python 3.13") ;; *) echo "make: the pinned environment needs \
+	Python 3.11, 3.12 or 3.13, but $$py is $$v; pick another interpreter: $$hint" >&2; exit 1;; esac
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r environment.txt
@@ -22,9 +28,14 @@ $(STAMP): environment.txt pyproject.toml
 	touch $(STAMP)
 
 ## make lab: JupyterLab on notebooks/, loopback only; the URL (with its token) is printed.
+# The token is generated here for every start, so neither JUPYTER_TOKEN='' nor a user config
+# (c.IdentityProvider.token = '' or c.ServerApp.token = '') can turn it off. JupyterLab prints a
+# token it was given as "token=...", so the full URL is printed here.
 lab: $(STAMP)
-	$(BIN)/jupyter lab --no-browser $(ALLOW_ROOT) --ServerApp.ip=127.0.0.1 --ServerApp.port=$(PORT) \
-	  --ServerApp.root_dir=notebooks
+	@token=$$($(BIN)/python -c 'import secrets; print(secrets.token_hex(24))') && test -n "$$token" && \
+	echo "make lab: JupyterLab is starting; open http://127.0.0.1:$(PORT)/lab?token=$$token" && \
+	exec $(BIN)/jupyter lab --no-browser $(ALLOW_ROOT) --ServerApp.ip=127.0.0.1 --ServerApp.port=$(PORT) \
+	  --ServerApp.root_dir=notebooks --IdentityProvider.token="$$token"
 
 ## make test: library tests, then every notebook under strict nbval (stored outputs compared).
 # Notebooks run WITHOUT MPLBACKEND=Agg so that the kernel's inline backend emits the PNG figures.

@@ -1,12 +1,20 @@
-"""`make lab`, the README's first command: JupyterLab on notebooks/, loopback only, URL printed."""
+"""`make lab`, the README's first command: JupyterLab on notebooks/, loopback only, URL printed.
+
+The token stays on whatever the environment or a user config says: the test starts `make lab`
+with JUPYTER_TOKEN='' and a user config that sets both token traits to '' (each of which alone
+turns a plain `jupyter lab` token off), and checks that a request without the token is refused.
+"""
 from __future__ import annotations
 
 import json
 import os
+import queue
 import re
 import signal
 import subprocess
+import threading
 import time
+import urllib.error
 import urllib.request
 from pathlib import Path
 
@@ -20,7 +28,11 @@ REPO = Path(__file__).resolve().parents[1]
 @pytest.mark.skipif(not (REPO / ".venv" / ".installed").exists(), reason="needs the project's .venv (run `make test`)")
 def test_make_lab_serves_the_notebooks_on_loopback(tmp_path):
     port = free_port()
-    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"), JUPYTER_CONFIG_DIR=str(tmp_path / "config"))
+    config = tmp_path / "config"
+    config.mkdir()
+    (config / "jupyter_server_config.py").write_text("c.IdentityProvider.token = ''\nc.ServerApp.token = ''\n")
+    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"), JUPYTER_CONFIG_DIR=str(config),
+               JUPYTER_TOKEN="")
     proc = subprocess.Popen(
         ["make", "--no-print-directory", "lab", f"PORT={port}"], cwd=REPO, env=env,
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
@@ -29,8 +41,20 @@ def test_make_lab_serves_the_notebooks_on_loopback(tmp_path):
     try:
         deadline = time.monotonic() + 60
         url = None
+        # Read by a thread, so that a server that never prints the URL fails the test instead of hanging it.
+        lines: queue.Queue = queue.Queue()
+
+        def reader():
+            for ln in proc.stdout:
+                lines.put(ln)
+            lines.put("")
+
+        threading.Thread(target=reader, daemon=True).start()
         while time.monotonic() < deadline and url is None:
-            line = proc.stdout.readline()
+            try:
+                line = lines.get(timeout=max(0.01, deadline - time.monotonic()))
+            except queue.Empty:
+                break
             if not line:
                 break
             log.append(line)
@@ -46,6 +70,10 @@ def test_make_lab_serves_the_notebooks_on_loopback(tmp_path):
             except OSError:
                 time.sleep(0.2)
         assert status is not None and status["kernels"] == 0
+        assert len(token) >= 32
+        with pytest.raises(urllib.error.HTTPError) as refused:  # no token, no access
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/api/contents", timeout=10)
+        assert refused.value.code == 403
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/contents?token={token}", timeout=10) as r:
             names = {item["name"] for item in json.load(r)["content"]}
         assert "01-srv02b-design.ipynb" in names and "13-sector-explorer.ipynb" in names

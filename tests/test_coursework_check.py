@@ -40,13 +40,14 @@ def test_right_and_not_yet_for_each_kind(registry, capsys):
     assert not check("99.2", 1 / (b * k))
     assert not check("99.3", "falls")
     out = capsys.readouterr().out.splitlines()
-    assert out[0] == "Exercise 99.1: not yet (about 2 times too large). Hint: look at section 2"
+    assert out[0] == "Exercise 99.1: not yet (too large in magnitude). Hint: look at section 2"
     assert out[1] == "Exercise 99.2: not yet. Hint: the (1,3) entry"
     assert out[2] == "Exercise 99.3: not yet. Hint: compare the two designs"
 
 
 @pytest.mark.parametrize("answer, words", [
-    (-0.123456, "the sign is wrong"), (0.1, "close, but off by 19.0%"), (0.01, "about 12 times too small"),
+    (-0.123456, "the sign is wrong"), (0.118, "close, but not within the tolerance"),
+    (0.01, "too small in magnitude"), (0.3, "too large in magnitude"),
     (float("nan"), "the answer is not a finite number"),
 ])
 def test_not_yet_says_where_not_what(registry, capsys, answer, words):
@@ -74,7 +75,12 @@ def test_an_unknown_kind_is_refused():
 # ----------------------------------------------------------------- notebook 01
 def test_nb01_p13_is_the_closed_form():
     assert exercise("01.1").expected() == pytest.approx(1 / (2 * srv02b.B_PRINTED * nb01.KI_NEW), rel=1e-9)
-    assert sp.simplify(exercise("01.3").expected() - 1 / (2 * symbolic_servo.b * symbolic_servo.ki)) == 0
+    P12 = exercise("01.3").expected()
+    values = {symbolic_servo.a0: srv02b.A0, symbolic_servo.b: srv02b.B_PRINTED,
+              symbolic_servo.kd: 2.778, symbolic_servo.kp: 33.33, symbolic_servo.ki: 100.0}
+    from npid_lib.theory.design import paper_design
+
+    assert float(P12.subs(values)) == pytest.approx(paper_design().P[0, 1], rel=1e-9)
 
 
 def test_nb01_zero_gives_the_target_time_and_the_cpb_prediction():

@@ -66,6 +66,6 @@ def test_06_4_dead_band_with_the_smaller_q0(capsys):
     assert check("06.4", band)
     assert not check("06.4", expected * 1e3)  # mrad instead of rad
     out = capsys.readouterr().out
-    assert "times too large" in out
+    assert "too large in magnitude" in out
     for text in (f"{expected:.4f}", f"{expected:.3g}", f"{expected * 1e3:.2f}", f"{expected * 1e3:.3g}"):
         assert text not in out

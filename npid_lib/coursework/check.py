@@ -19,8 +19,9 @@ Kinds of answer
 ``choice``      one of a few strings (a prediction such as ``"larger"``), compared exactly
                 after ``strip().lower()``.
 
-A wrong answer prints the exercise's hint and, for numbers, how far off the answer is in
-relative terms ("about 3 times too large"), which says where to look without giving the value.
+A wrong answer prints the exercise's hint and, for numbers, only which way it is off (the sign,
+too large or too small in magnitude, or close but outside the tolerance): never by how much,
+since a factor together with the student's own number would give the answer away.
 
 This module is numbers only; it draws nothing.
 """
@@ -99,10 +100,9 @@ def _number(answer, expected, rel: float, abs_: float) -> tuple[bool, str]:
         ratio = float(a / e)
         if ratio < 0:
             return False, "the sign is wrong"
-        if ratio > 1.5 or ratio < 1 / 1.5:
-            size = ratio if ratio > 1 else 1 / ratio
-            return False, f"about {size:.2g} times too {'large' if ratio > 1 else 'small'}"
-        return False, f"close, but off by {abs(ratio - 1):.1%}"
+        if abs(ratio - 1) <= 0.1:
+            return False, "close, but not within the tolerance"
+        return False, "too large in magnitude" if ratio > 1 else "too small in magnitude"
     return False, ""
 
 

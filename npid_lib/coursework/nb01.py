@@ -31,12 +31,12 @@ def zero_for_target_time() -> float:
     return float(scipy.optimize.brentq(tta, 6.0, 14.0, xtol=1e-10))
 
 
-def p13_symbolic():
-    """P13 = 1 / (2 b k_i) of Eqn (13) for the servo of Eqn (33), in the symbols b and k_i."""
+def p12_symbolic():
+    """P12 of Eqn (13) (Q_L = I) for the servo of Eqn (33), in the symbols a0, b, kd, kp, ki."""
     import sympy as sp
 
     P = symbolic_servo.servo_P()
-    return sp.simplify(P[0, 2])
+    return sp.simplify(P[0, 1])
 
 
 def cpb_rises_with_heavier_position_weight() -> str:
@@ -50,11 +50,11 @@ EXERCISES = (
     Exercise("01.1", "number", p13_for_new_ki, rel=1e-6,
              hint="build the design with paper_design(K0=[kd, kp, ki]) and read P[0, 2]; is it 1/(2 b ki)?"),
     Exercise("01.2", "number", zero_for_target_time, rel=1e-4,
-             hint="pid_from_double_zero(z, 100) gives K0 for a double zero at -z; a faster zero shortens "
-                  "the time to arrive; solve time_to_arrive()[0] = 0.2 with scipy.optimize.brentq."),
-    Exercise("01.3", "expression", p13_symbolic,
-             hint="the (3,3) entry of A_L' P + P A_L = -Q_L involves only P23; work back through the "
-                  "(2,3) and (1,3) entries, with the symbols of symbolic_servo (a0, b, kd, kp, ki)."),
+             hint="pid_from_double_zero(z, 100) gives K0 for a double zero at -z; tabulate the time to "
+                  "arrive for z from 6 to 14 to bracket 0.2 s, then solve with scipy.optimize.brentq."),
+    Exercise("01.3", "expression", p12_symbolic,
+             hint="solve Eqn (13) as section 5 did, but on the symbolic A_L = A - B K0 built from "
+                  "symbolic_servo.servo_matrices() and the symbols kd, kp, ki; CPB = b P12 follows."),
     Exercise("01.4", "choice", cpb_rises_with_heavier_position_weight, choices=("rises", "falls"),
              hint="CPB = C P B picks P12 times b; a heavier weight on e in Q_L makes V penalise position "
                   "error more; compute paper_design(Q_L=np.diag([1, 10, 1])).cpb and compare."),

@@ -68,8 +68,8 @@ EXERCISES = (
                   "scalars K1 x and B'P x; build them from K1_2, B2, P2, x2 of section 3 and take "
                   "the [0, 0] entry of each."),
     Exercise("03.3", "choice", v_with_heavy_position_weight, choices=("never rises", "rises"),
-             hint="Theorem 1 asks only that Q_L be symmetric positive definite; rerun section 5's "
-                  "regulator.simulate(design_heavy, x0, T, m1=5.0) and look at np.diff(sim.V)."),
+             hint="which assumption of Theorem 1 does the new Q_L keep, or break? Rerun section 5's "
+                  "simulation with the new design and look at np.diff(sim.V)."),
     Exercise("03.4", "number", slow_decay_rate, rel=1e-2,
              hint="V ~ x'Px decays at twice the rate of the slowest pole of the frozen loop "
                   "A - B(K0 + k1 K1), as section 5 found for k1 = 5; the pole moves toward -ki/kp. "

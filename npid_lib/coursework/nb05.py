@@ -76,8 +76,7 @@ def steady_error_with_doubled_ki() -> str:
 EXERCISES = (
     Exercise("05.1", "number", integral_state_for_set_point, rel=1e-4,
              hint="int y = int y_d - int e; what does int e do after the transient when xi = 0 "
-                  "(section 3)? Check with regulator.simulate(design, np.zeros(3), 10.0, "
-                  "reference=Step(0.3), rule=\"off\") and read x[-1, 2]."),
+                  "(section 3)? Then check your prediction with a simulation of section 3's kind."),
     Exercise("05.2", "expression", xi_ramp_with_apc,
              hint="build x_d = [v, v t, v t^2/2] as in section 3 and take x_d' - A x_d with section 4's "
                   "A_bad; use this notebook's real symbols t, v, alpha and symbolic_servo.a0."),

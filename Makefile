@@ -4,12 +4,14 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PORT   ?= 8888
+# The folder make lab serves (make student serves student/).
+LAB_ROOT ?= notebooks
 # JupyterLab refuses to run as root without --allow-root (containers, CI machines).
 ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 SANITIZE := tests/nbval_sanitize.cfg
 NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with $(SANITIZE) -p no:cacheprovider
 
-.PHONY: lab test test-lib test-notebooks test-browser benchmarks notebooks clean venv
+.PHONY: lab test test-lib test-notebooks test-browser test-course assignments grade-check student benchmarks notebooks clean venv
 
 venv: $(STAMP)
 
@@ -27,7 +29,7 @@ $(STAMP): environment.txt pyproject.toml
 	$(BIN)/python -m pip check
 	touch $(STAMP)
 
-## make lab: JupyterLab on notebooks/, loopback only; the URL (with its token) is printed.
+## make lab: JupyterLab on notebooks/ (LAB_ROOT), loopback only; the URL (with its token) is printed.
 # The token is generated here for every start, so neither JUPYTER_TOKEN='' nor a user config
 # (c.IdentityProvider.token = '' or c.ServerApp.token = '') can turn it off. JupyterLab prints a
 # token it was given as "token=...", so the full URL is printed here.
@@ -35,11 +37,11 @@ lab: $(STAMP)
 	@token=$$($(BIN)/python -c 'import secrets; print(secrets.token_hex(24))') && test -n "$$token" && \
 	echo "make lab: JupyterLab is starting; open http://127.0.0.1:$(PORT)/lab?token=$$token" && \
 	exec $(BIN)/jupyter lab --no-browser $(ALLOW_ROOT) --ServerApp.ip=127.0.0.1 --ServerApp.port=$(PORT) \
-	  --ServerApp.root_dir=notebooks --IdentityProvider.token="$$token"
+	  --ServerApp.root_dir=$(LAB_ROOT) --IdentityProvider.token="$$token"
 
 ## make test: library tests, then every notebook under strict nbval (stored outputs compared).
 # Notebooks run WITHOUT MPLBACKEND=Agg so that the kernel's inline backend emits the PNG figures.
-test: test-lib test-notebooks
+test: test-lib test-notebooks test-course
 
 test-lib: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests -p no:cacheprovider
@@ -64,3 +66,21 @@ benchmarks: $(STAMP)
 
 clean:
 	rm -rf $(VENV) .pytest_cache
+
+## Coursework (nbgrader): the notebooks are the instructor sources.
+## make assignments: student editions (solutions and hidden tests removed) in build/course/release/npid/.
+assignments: $(STAMP)
+	$(BIN)/python course/build.py assignments
+
+## make grade-check: autograde the solutions (full marks) and the blank editions (zero);
+## writes build/course/grades.json and fails unless every notebook grades as expected.
+grade-check: $(STAMP)
+	$(BIN)/python course/build.py grade-check
+
+test-course: grade-check
+
+## make student: the student editions in student/ (git-ignored; a notebook already there is kept),
+## then JupyterLab on that folder. Do the exercises there: make test never looks at it.
+student: $(STAMP)
+	$(BIN)/python course/build.py student
+	$(MAKE) --no-print-directory lab LAB_ROOT=student

@@ -14,6 +14,8 @@ error e = y_d - y over that window:
 * ``chatter_V`` [V] (:func:`chatter_index`): the RMS sample-to-sample change of the command;
 * ``mean_k1`` [1]: the time-mean of the high-gain coefficient.
 
+:func:`residual` is Table 2's residual of any error signal (given its sample times).
+
 :func:`steady_state_metrics` computes the first five for one run with numpy; its compiled twin
 :func:`window_metrics` does the same inside :func:`npid_lib.servo.loop.simulate_batch` (the tests
 hold the two equal to 1e-9).
@@ -108,6 +110,43 @@ def steady_state_metrics(result, freq: float | None = None, settle: float | None
         "residual_rad": float(np.sqrt(np.mean(resid ** 2))),
         "high_gain_fraction": float(np.mean(result.high_gain[i0:])),
     }
+
+
+def residual(t, e, freq: float | None) -> float:
+    """Table 2's residual of an error signal: its RMS after removing a sin(w t) + b cos(w t) + c.
+
+    The least-squares fit of the sinusoid at the reference frequency w and a constant offset
+    is removed from ``e`` and the RMS of what is left returned (the ``residual_rad`` of
+    :func:`steady_state_metrics`, for any signal). Pass the samples of a whole number of
+    reference periods to measure what Table 2 measures.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Sample times [s].
+    e : array_like, shape (N,)
+        Error samples [rad] (any unit: the residual has the unit of ``e``).
+    freq : float or None
+        Reference frequency w [rad/s], > 0; None removes only the mean.
+
+    Returns
+    -------
+    float
+        The RMS of the error left over [unit of ``e``].
+    """
+    t = _checks.finite_array("t", t).ravel()
+    e = _checks.finite_array("e", e).ravel()
+    if t.shape != e.shape:
+        raise ValueError(f"e: expected one sample per time in t ({t.size}), got {e.size} samples")
+    if e.size < 4:
+        raise ValueError(f"e: expected at least 4 samples (three fitted coefficients), got {e.size}")
+    if freq is None:
+        basis = np.ones((t.size, 1))
+    else:
+        w = _checks.positive("freq", freq)
+        basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)])
+    coef, *_ = np.linalg.lstsq(basis, e, rcond=None)
+    return float(np.sqrt(np.mean((e - basis @ coef) ** 2)))
 
 
 def chatter_index(u, start: int = 0) -> float:

@@ -136,7 +136,8 @@ def test_package_layout():
                                 "Dashboard", "ipympl_figure"}
     folder = pathlib.Path(pkg.__file__).parent
     names = {p.stem for p in folder.glob("*.py")}
-    assert names == {"__init__", "base", "sector_dashboard", "sweep_dashboard"}
+    # snapshot: a dashboard displayed with its figure stored (notebooks 12 and 13)
+    assert names == {"__init__", "base", "sector_dashboard", "sweep_dashboard", "snapshot"}
     assert not names & set(pkg.__all__)
     assert callable(pkg.live_sweep) and callable(pkg.sector_explorer)  # not shadowed by a module
     for path in sorted(folder.glob("*.py")) + sorted((folder.parent / "plots").glob("*.py")):

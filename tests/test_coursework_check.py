@@ -1,4 +1,4 @@
-"""npid_lib.coursework.check: right / not yet with a hint, never the answer; notebook 01's exercises."""
+"""npid_lib.coursework.feedback: right / not yet with a hint, never the answer; notebook 01's exercises."""
 from __future__ import annotations
 
 import importlib
@@ -11,7 +11,7 @@ from npid_lib.coursework import nb01
 from npid_lib.paper import srv02b
 from npid_lib.symbolic import servo as symbolic_servo
 
-check_module = importlib.import_module("npid_lib.coursework.check")  # the module, not the function
+check_module = importlib.import_module("npid_lib.coursework.feedback")  # the module, not the function
 
 
 @pytest.fixture

@@ -15,7 +15,7 @@ import scipy.linalg
 import sympy as sp
 
 from npid_lib.coursework import check, nb11, nb12, nb13
-from npid_lib.coursework.check import exercise
+from npid_lib.coursework.feedback import exercise
 from npid_lib.experiments.choices import M1_VALUES, SETTLE_S, TABLE2_AMPLITUDE_RAD, TABLE2_FREQ_RAD_S
 from npid_lib.experiments.live_sweep import SweepSetting
 from npid_lib.paper import published

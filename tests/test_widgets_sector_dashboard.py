@@ -133,7 +133,7 @@ def test_package_layout():
     import npid_lib.widgets as pkg
 
     assert set(pkg.__all__) == {"sector_explorer", "live_sweep", "SectorExplorer", "LiveSweepDashboard",
-                                "Dashboard", "ipympl_figure"}
+                                "Dashboard", "ipympl_figure", "with_snapshot"}
     folder = pathlib.Path(pkg.__file__).parent
     names = {p.stem for p in folder.glob("*.py")}
     # snapshot: a dashboard displayed with its figure stored (notebooks 12 and 13)

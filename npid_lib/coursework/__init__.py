@@ -1,12 +1,12 @@
 """coursework layer: the notebooks' exercises, each checked against an answer the library computes.
 
-* :mod:`.check` - :func:`check` ("right" / "not yet" + hint, never the answer), :class:`Exercise`.
+* :mod:`.feedback` - :func:`check` ("right" / "not yet" + hint, never the answer), :class:`Exercise`.
 * :mod:`.nb01` ... :mod:`.nb13` - each notebook's exercises (``EXERCISES``), the expected answer of
   each computed from the maths layers.
 
 The instructor sources are the notebooks themselves (solution regions and nbgrader test cells);
 ``make assignments`` makes the student editions and ``make grade-check`` autogrades both.
 """
-from .check import Exercise, ExerciseError, check, exercise
+from .feedback import Exercise, ExerciseError, check, exercise
 
 __all__ = ["Exercise", "ExerciseError", "check", "exercise"]

@@ -8,7 +8,7 @@ import scipy.optimize
 from ..paper import srv02b
 from ..symbolic import servo as symbolic_servo
 from ..theory.design import paper_design
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 01.1: the integral gain of the new design [V/(rad s)].
 KI_NEW = 50.0

@@ -6,7 +6,7 @@ added stiffness k1 [N/m] or the damping c [N s/m] and is measured with the simul
 from __future__ import annotations
 
 from ..theory import phase_rule
-from .check import Exercise
+from .feedback import Exercise
 
 #: The notebook's mass [kg] and soft spring [N/m].
 M, K0 = 1.0, 1.0

@@ -11,7 +11,7 @@ from ..paper import srv02b
 from ..symbolic import theorems as symbolic_theorems
 from ..theory import regulator
 from ..theory.design import NPIDDesign, paper_design
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 03.1: the state [rad/s, rad, rad s] and the high-gain coefficient k1 of the Vdot asked.
 X_VDOT = (0.5, 0.2, 0.1)

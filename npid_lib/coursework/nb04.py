@@ -14,7 +14,7 @@ from ..symbolic import theorems as symbolic_theorems
 from ..theory import regulator
 from ..theory.design import paper_design
 from ..theory.references import Sinusoid
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercises 04.1-04.2: the reference y_d = Y sin(omega t): Y [rad], omega [rad/s].
 Y_EX, OMEGA_EX = 0.1, 10.0

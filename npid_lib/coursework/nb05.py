@@ -11,7 +11,7 @@ from ..symbolic import theorems as symbolic_theorems
 from ..theory import regulator
 from ..theory.design import NPIDDesign, paper_design
 from ..theory.references import Step
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 05.1: the set point [rad] and the time at which int y is read [s].
 SET_POINT_RAD = 0.3

@@ -7,7 +7,7 @@ import scipy.optimize
 from ..paper import srv02b
 from ..symbolic import servo as symbolic_servo
 from ..theory.design import NPIDDesign, high_gain_coefficient, paper_design
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 06.1: the double zero of the new PID [1/s], with k_i kept at the paper's 100 V/(rad s).
 ZERO_NEW = 8.0

@@ -9,7 +9,7 @@ from ..servo.loop import simulate
 from ..servo.metrics import chatter_index
 from ..servo.plant import ServoParams, open_loop_response
 from ..theory.references import Step
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 07.1: another Coulomb torque at the output [N m].
 TORQUE_NEW = 0.025

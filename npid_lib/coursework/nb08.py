@@ -6,7 +6,7 @@ import numpy as np
 from ..paper import srv02b
 from ..theory import sector_fraction, sectors
 from ..theory.design import NPIDDesign, paper_design
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercises 08.1 and 08.4: the diagonal of Q_L of the new design (a heavier weight on e).
 Q_L_DIAG = (1.0, 10.0, 1.0)

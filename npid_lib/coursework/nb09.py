@@ -7,7 +7,7 @@ from ..experiments.choices import (DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_FR
                                    FIGURE4_M1, SETTLE_S)
 from ..servo.loop import simulate
 from ..servo.metrics import chatter_index, window_start
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 09.1: a command sequence [V] that flickers by one 0.1 V step from sample to sample.
 COMMAND_SEQUENCE_V = (0.7, 0.8, 0.7, 0.7, 0.8, 0.9, 0.8)

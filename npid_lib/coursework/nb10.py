@@ -6,7 +6,7 @@ from functools import lru_cache
 
 from ..experiments.choices import GROUPED_UP_TO_RAD_S
 from ..servo.loop import simulate_batch
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 10.1: the m1 of notebook 04's continuous-time pair, Eqn (35) with q0 = 0.006 [1].
 PAIR_M1 = 5.0

@@ -10,7 +10,7 @@ from ..experiments.table2 import table2
 from ..paper import published
 from ..servo import metrics
 from ..servo.plant import ServoParams
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 11.1: the error signal's sample times [s] (two whole periods at 1 rad/s, 1 ms) ...
 SIGNAL_TS_S = 1e-3

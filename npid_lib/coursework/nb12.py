@@ -4,7 +4,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 from ..experiments.live_sweep import LiveSweep, SweepSetting
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 12.1: the setting whose NPID/PID RMS error ratio is asked for (others: the defaults).
 RATIO_M1, RATIO_FREQ_RAD_S = 2.0, 5.0

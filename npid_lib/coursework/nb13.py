@@ -5,7 +5,7 @@ import numpy as np
 
 from ..theory import sector_fraction, sectors
 from ..theory.design import paper_design
-from .check import Exercise
+from .feedback import Exercise
 
 #: Exercise 13.1: the diagonal of Q_L (weights on edot, e, int e).
 Q_L_DIAGONAL = (100.0, 1.0, 1.0)

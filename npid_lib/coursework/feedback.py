@@ -114,7 +114,13 @@ def _expression(answer, expected) -> tuple[bool, str]:
     except (sp.SympifyError, TypeError, ValueError):
         raise ExerciseError(f"expected a sympy expression, got {answer!r}") from None
     zero = diff.is_zero_matrix if isinstance(diff, sp.MatrixBase) else diff == 0
-    return bool(zero), ""
+    if zero:
+        return True, ""
+    given, wanted = sp.sympify(answer).free_symbols, sp.sympify(expected).free_symbols
+    same_names = {s.name for s in given} == {s.name for s in wanted}
+    if same_names and given != wanted:  # e.g. sp.symbols("k") where the question says positive=True
+        return False, "your symbols lack the assumptions the question gives them, e.g. positive=True"
+    return False, ""
 
 
 def _choice(answer, expected, choices: tuple) -> tuple[bool, str]:

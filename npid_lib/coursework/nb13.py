@@ -43,7 +43,7 @@ def time_to_arrive_of_k1_line():
 EXERCISES = (
     Exercise("13.1", "number", cpb_for_q_l, rel=1e-6,
              hint="paper_design(Q_L=np.diag([...])) builds the design with another Q_L; CPB is its .cpb "
-                  "(the dashboard's readout prints it to 4 decimals, not enough here)."),
+                  "(the dashboard's readout prints it too)."),
     Exercise("13.2", "choice", rest_axis_in_sector_for_velocity_k1, choices=("yes", "no"),
              hint="on the rest axis x~ = [0, e, 0], so x~' Q_k1 x~ = 2 (K1 x~)(B' P x~); what is K1 x~ "
                   "there for this K1? sectors.rest_axis_in_sector(design) checks it."),

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from coursework_helpers import assert_not_yet_without
 from npid_lib.coursework import check, exercise
 from npid_lib.coursework import nb02
 from npid_lib.theory import phase_rule
@@ -18,14 +19,6 @@ m_s, c_s = sp.symbols("m c", positive=True)  # the exercise's m_, c_
 def quarter_periods(m, k0, k1):
     """t_h of the exercise: a quarter of the undamped period on each spring [s]."""
     return np.pi / 2 * (np.sqrt(m / k0) + np.sqrt(m / (k0 + k1)))
-
-
-def assert_not_yet_without(exercise_id, answer, *shown, capsys):
-    assert not check(exercise_id, answer)
-    line = capsys.readouterr().out
-    assert "not yet" in line
-    for text in shown:
-        assert text not in line
 
 
 def test_02_1_is_k0_over_k0_plus_k1_and_what_the_simulator_keeps(capsys):

@@ -7,20 +7,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from coursework_helpers import assert_not_yet_without
 from npid_lib.coursework import check, exercise
 from npid_lib.coursework import nb03
 from npid_lib.paper import srv02b
 from npid_lib.symbolic import algebra as symbolic
 from npid_lib.theory import regulator
 from npid_lib.theory.design import paper_design
-
-
-def assert_not_yet_without(exercise_id, answer, *shown, capsys):
-    assert not check(exercise_id, answer)
-    line = capsys.readouterr().out
-    assert "not yet" in line
-    for text in shown:
-        assert text not in line
 
 
 def test_03_1_is_2_x_P_A_hat_x_with_the_high_gain_on(capsys):

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from coursework_helpers import assert_not_yet_without
 from npid_lib.coursework import check, exercise
 from npid_lib.coursework import nb04
 from npid_lib.paper import srv02b
@@ -16,14 +17,6 @@ from npid_lib.theory.design import paper_design
 from npid_lib.theory.references import Sinusoid
 
 a, b, k, p, xt, xi = sp.symbols("a b k p xtilde xi", real=True)  # as the exercise declares them
-
-
-def assert_not_yet_without(exercise_id, answer, *shown, capsys):
-    assert not check(exercise_id, answer)
-    line = capsys.readouterr().out
-    assert "not yet" in line
-    for text in shown:
-        assert text not in line
 
 
 def test_04_1_is_the_peak_of_xi_of_the_numerical_reference(capsys):

@@ -6,20 +6,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from coursework_helpers import not_yet_without_answer as _not_yet_without_answer
 from npid_lib.coursework import check, exercise
 from npid_lib.coursework import nb08
 from npid_lib.paper import srv02b
 from npid_lib.theory.design import NPIDDesign
-
-
-def _not_yet_without_answer(capsys, exercise_id: str, wrong, value=None) -> None:
-    capsys.readouterr()
-    assert not check(exercise_id, wrong)
-    line = capsys.readouterr().out
-    assert line.startswith(f"Exercise {exercise_id}: not yet")
-    if value is not None:
-        for form in (f"{value:.2f}", f"{value:.3f}", f"{value:.3g}", f"{value:.4g}"):
-            assert form not in line
 
 
 def _design(q_diag=(1.0, 1.0, 1.0), k1=srv02b.K1) -> NPIDDesign:

@@ -9,20 +9,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from coursework_helpers import not_yet_without_answer as _not_yet_without_answer
 from npid_lib.coursework import check, exercise
 from npid_lib.coursework import nb09
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "09-figure4-tracking.ipynb"
-
-
-def _not_yet_without_answer(capsys, exercise_id: str, wrong, value=None) -> None:
-    capsys.readouterr()
-    assert not check(exercise_id, wrong)
-    line = capsys.readouterr().out
-    assert line.startswith(f"Exercise {exercise_id}: not yet")
-    if value is not None:
-        for form in (f"{value:.2f}", f"{value:.3f}", f"{value:.3g}", f"{value:.4g}"):
-            assert form not in line
 
 
 def test_09_1_the_notebook_uses_the_registered_sequence(capsys):

@@ -6,23 +6,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from coursework_helpers import not_yet_without_answer as _not_yet_without_answer
 from npid_lib.coursework import check, exercise
 from npid_lib.coursework import nb10
-
-
-def _printed_forms(value: float) -> list[str]:
-    """How a student would write the number: a few roundings."""
-    return [f"{value:.2f}", f"{value:.3f}", f"{value:.3g}", f"{value:.4g}"]
-
-
-def _not_yet_without_answer(capsys, exercise_id: str, wrong, value=None) -> None:
-    capsys.readouterr()
-    assert not check(exercise_id, wrong)
-    line = capsys.readouterr().out
-    assert line.startswith(f"Exercise {exercise_id}: not yet")
-    if value is not None:
-        for form in _printed_forms(value):
-            assert form not in line
 
 
 def test_10_1_is_notebook_04s_continuous_run(capsys):

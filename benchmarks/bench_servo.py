@@ -41,7 +41,7 @@ def peer_system(ts: float, ctrl: ControllerParams) -> control.NonlinearIOSystem:
     """
     pd = control.c2d(state_space(), ts, method="zoh")
     Ad, Bd = np.asarray(pd.A), np.asarray(pd.B).ravel()
-    K0, K1, Q = ctrl.arrays()
+    K0, K1, Q, _ = ctrl.arrays()  # x_scale is (1, 1, 1) here
     alpha = ctrl.alpha(ts)
     m1, q0, u_max = ctrl.m1, ctrl.q0, 10.0
 

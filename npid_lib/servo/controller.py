@@ -3,7 +3,7 @@
 At each sample k (period Ts) the controller reads the measured velocity and position and forms
 
     x~ = [edot, e, int e] = x_d - x_measured                                   (Eqn 20)
-    q1 = x~' Q_k1 x~ / ||x~||   (0 at x~ = 0; Q_k1 scaled to norm 1)           (Eqn 35)
+    q1 = z' Q_k1 z / ||z||,  z = diag(x_scale) x~  (0 at x~ = 0; Q_k1 of norm 1)  (Eqn 35)
     q1f = q1f + alpha (q1 - q1f),  alpha = 1 - exp(-Ts / tau)   (Section 6.1 low-pass)
     k1 = m1 q1f / (q1f + q0) if q1f > 0 else 0        (Eqn 35 and the switch rule, Eqn 26)
     u = sat( (K0 + k1 K1) x~ )                                                  (Eqns 6, 19)
@@ -13,6 +13,13 @@ The integral state int e is kept by the forward rectangle rule, int e_{k+1} = in
 signals, and integrating the error (rather than mixing an exact int y_d with a summed
 measured y) leaves no O(Ts) bias between the two. The low-pass filter starts at rest
 (q1f = 0 before the first sample). m1 = 0 gives the linear PID baseline K0.
+
+``x_scale`` is the unit in which the experiment's software may have held x~ when it evaluated
+Eqn (35) (the paper does not say): the state enters q1 as z = diag(x_scale) x~, while the
+gains K0, K1 always act on x~ in rad, rad/s and rad s. A common factor c (degrees: c = 180/pi)
+is the same as dividing q0 by c, because q1 is homogeneous of degree 1; different factors per
+component (tachometer and potentiometer ADC counts, say) also change which direction of x~
+dominates ||z||. The default (1, 1, 1) is SI units.
 
 Defaults: K0 = [2.778, 33.33, 100] as printed, K1 = [0, 33.33, 0], Q_k1 of the NPIDDesign of
 Section 6 (Q_L = I), q0 of the paper (``published.Q0``), filter time constant 10 ms (it averages the 36.5 mrad/s
@@ -68,6 +75,9 @@ class ControllerParams:
         Computation delay: the command computed at sample k is applied over
         [t_{k+d}, t_{k+d+1}) (0: applied at once; 1: the paper-era one-sample delay). Before
         the first command arrives the amplifier outputs 0 V.
+    x_scale : (3,) tuple
+        Units of [edot, e, int e] inside Eqn (35), each > 0 [1] (default 1, 1, 1: rad/s, rad,
+        rad s; see the module docstring).
     """
 
     m1: float = 0.0
@@ -77,6 +87,7 @@ class ControllerParams:
     K1: tuple = tuple(float(v) for v in K1_PAPER)
     Q_k1: tuple = field(default_factory=_paper_Q_k1)
     delay_samples: int = 0
+    x_scale: tuple = (1.0, 1.0, 1.0)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "m1", _checks.nonnegative("m1", self.m1))
@@ -89,10 +100,14 @@ class ControllerParams:
             raise ValueError("Q_k1: expected a symmetric matrix")
         object.__setattr__(self, "Q_k1", tuple(map(tuple, Q.tolist())))
         object.__setattr__(self, "delay_samples", _checks.integer("delay_samples", self.delay_samples, 0))
+        scale = _checks.row("x_scale", self.x_scale, 3).ravel()
+        if not np.all(scale > 0):
+            raise ValueError(f"x_scale: expected three positive unit factors, got {scale.tolist()}")
+        object.__setattr__(self, "x_scale", tuple(scale.tolist()))
 
-    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """K0 (3,), K1 (3,) and Q_k1 (3, 3) as float arrays."""
-        return np.array(self.K0), np.array(self.K1), np.array(self.Q_k1)
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """K0 (3,), K1 (3,), Q_k1 (3, 3) and x_scale (3,) as float arrays."""
+        return np.array(self.K0), np.array(self.K1), np.array(self.Q_k1), np.array(self.x_scale)
 
     def alpha(self, ts: float) -> float:
         """Filter coefficient 1 - exp(-Ts / tau) for sample period ts [s] (1 without filter)."""
@@ -100,7 +115,7 @@ class ControllerParams:
 
 
 @numba.njit(cache=True)
-def control_law(ed, e, ie, q1f, alpha, K0, K1, Q, m1, q0, u_max):
+def control_law(ed, e, ie, q1f, alpha, K0, K1, Q, S, m1, q0, u_max):
     """One sample of the NPID law (Eqns 6, 19, 20, 35) on measured errors.
 
     Parameters
@@ -115,6 +130,8 @@ def control_law(ed, e, ie, q1f, alpha, K0, K1, Q, m1, q0, u_max):
         Gains [V s/rad, V/rad, V/(rad s)].
     Q : (3, 3) array
         Q_k1 of Eqn (34).
+    S : (3,) array
+        Units of [edot, e, int e] inside Eqn (35) (``ControllerParams.x_scale``).
     m1, q0 : float
         Eqn (35) parameters.
     u_max : float
@@ -125,11 +142,12 @@ def control_law(ed, e, ie, q1f, alpha, K0, K1, Q, m1, q0, u_max):
     u, q1, q1f, k1 : float
         Saturated command [V], raw and filtered q1, and the high-gain coefficient.
     """
-    nrm = math.sqrt(ed * ed + e * e + ie * ie)
+    zd, ze, zi = S[0] * ed, S[1] * e, S[2] * ie
+    nrm = math.sqrt(zd * zd + ze * ze + zi * zi)
     q1 = 0.0
     if nrm > 0.0:
-        qf = (Q[0, 0] * ed * ed + Q[1, 1] * e * e + Q[2, 2] * ie * ie
-              + 2.0 * (Q[0, 1] * ed * e + Q[0, 2] * ed * ie + Q[1, 2] * e * ie))
+        qf = (Q[0, 0] * zd * zd + Q[1, 1] * ze * ze + Q[2, 2] * zi * zi
+              + 2.0 * (Q[0, 1] * zd * ze + Q[0, 2] * zd * zi + Q[1, 2] * ze * zi))
         q1 = qf / nrm
     q1f = q1f + alpha * (q1 - q1f)
     k1 = m1 * q1f / (q1f + q0) if q1f > 0.0 else 0.0

@@ -63,6 +63,9 @@ from ..paper.srv02b import A0, B_PRINTED, TABLE1, U_MAX
 
 FRICTION_CONVERSIONS = ("motor", "inertia")
 FRICTION_MODELS = ("coulomb", "tanh", "lugre")
+#: How the controller measures velocity: Table 1's tachometer, or the backward difference of the
+#: (quantized, noisy) potentiometer reading, (y_k - y_{k-1}) / Ts.
+VELOCITY_SOURCES = ("tachometer", "differenced")
 
 
 @dataclass(frozen=True)
@@ -112,6 +115,9 @@ class ServoParams:
         sqrt(b sigma0) = 373 rad/s).
     substeps : int
         Fixed sub-steps per sample for the tanh and LuGre models (default 50).
+    velocity_source : {"tachometer", "differenced"}
+        The measured velocity: the tachometer of Table 1 (default), or the backward difference
+        of the measured position, (y_m,k - y_m,k-1) / Ts (0 at the first sample).
     """
 
     a0: float = A0
@@ -135,6 +141,7 @@ class ServoParams:
     lugre_sigma0: float = 1.0e4
     lugre_sigma1: float = 50.0
     substeps: int = 50
+    velocity_source: str = "tachometer"
 
     def __post_init__(self) -> None:
         for name in ("a0", "b", "torque_constant", "resistance", "inertia", "u_max", "adc_range",
@@ -150,6 +157,8 @@ class ServoParams:
                              f"got {self.friction_conversion!r}")
         if self.friction_model not in FRICTION_MODELS:
             raise ValueError(f"friction_model: expected one of {FRICTION_MODELS}, got {self.friction_model!r}")
+        if self.velocity_source not in VELOCITY_SOURCES:
+            raise ValueError(f"velocity_source: expected one of {VELOCITY_SOURCES}, got {self.velocity_source!r}")
         for name in ("adc_bits", "substeps"):
             _checks.integer(name, getattr(self, name), 1)
 

@@ -23,6 +23,7 @@ def registry(monkeypatch):
         Exercise("99.1", "number", lambda: 0.123456, rel=1e-3, hint="look at section 2"),
         Exercise("99.2", "expression", lambda: 1 / (2 * sp.Symbol("b") * sp.Symbol("k")), hint="the (1,3) entry"),
         Exercise("99.3", "choice", lambda: "rises", choices=("rises", "falls"), hint="compare the two designs"),
+        Exercise("99.4", "number", lambda: 4.0, abs=0.75, tell_direction=False, hint="reason from q0"),
     ))
     monkeypatch.setattr(check_module, "NOTEBOOKS", check_module.NOTEBOOKS + ("99",))
     real = check_module.importlib.import_module
@@ -54,6 +55,23 @@ def test_not_yet_says_where_not_what(registry, capsys, answer, words):
     assert not check("99.1", answer)
     line = capsys.readouterr().out
     assert words in line and "0.123" not in line
+
+
+@pytest.mark.parametrize("answer", [2.0, 6.0, -4.0])
+def test_a_wide_band_prediction_does_not_say_which_way(registry, capsys, answer):
+    # "too large" / "too small" would let a student find a 0.75 dB band by trial
+    assert not check("99.4", answer)
+    assert capsys.readouterr().out == "Exercise 99.4: not yet. Hint: reason from q0\n"
+    assert check("99.4", 4.5)
+
+
+def test_every_exercise_module_is_registered():
+    # the notebooks with exercises are found, not listed: a new nbNN module needs no other edit
+    from pathlib import Path
+
+    here = Path(check_module.__file__).parent
+    assert check_module.NOTEBOOKS == tuple(sorted(p.stem[2:] for p in here.glob("nb[0-9][0-9].py")))
+    assert check_module.NOTEBOOKS[:13] == tuple(f"{i:02d}" for i in range(1, 14))
 
 
 @pytest.mark.parametrize("exercise_id, answer, message", [

@@ -21,22 +21,26 @@ Kinds of answer
 
 A wrong answer prints the exercise's hint and, for numbers, only which way it is off (the sign,
 too large or too small in magnitude, or close but outside the tolerance): never by how much,
-since a factor together with the student's own number would give the answer away.
+since a factor together with the student's own number would give the answer away. A prediction
+with a wide band does not even say which way (``tell_direction=False``).
 
 This module is numbers only; it draws nothing.
 """
 from __future__ import annotations
 
 import importlib
+import pkgutil
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 
 #: Kinds of answer an exercise may want.
 KINDS = ("number", "expression", "choice")
-#: Notebook numbers whose exercises live in ``npid_lib.coursework.nbNN``.
-NOTEBOOKS = tuple(f"{i:02d}" for i in range(1, 14))
+#: Notebook numbers whose exercises live in ``npid_lib.coursework.nbNN`` (every such module there).
+NOTEBOOKS = tuple(sorted(m.name[2:] for m in pkgutil.iter_modules([str(Path(__file__).parent)])
+                         if m.name.startswith("nb") and m.name[2:].isdigit()))
 
 
 class ExerciseError(ValueError):
@@ -61,6 +65,9 @@ class Exercise:
         Tolerances of a ``number`` answer (``numpy.isclose``).
     choices : tuple of str
         The allowed answers of a ``choice`` exercise.
+    tell_direction : bool
+        Whether "not yet" on a number says which way it is off (default). False for a prediction
+        with a wide band, which "too large" / "too small" would let a student find by trial.
     """
 
     id: str
@@ -70,6 +77,7 @@ class Exercise:
     rel: float = 1e-3
     abs: float = 0.0
     choices: tuple = ()
+    tell_direction: bool = True
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -78,7 +86,8 @@ class Exercise:
     def is_right(self, answer) -> tuple[bool, str]:
         """(right?, the extra words of a "not yet" line) for ``answer``."""
         if self.kind == "number":
-            return _number(answer, self.expected(), self.rel, self.abs)
+            right, extra = _number(answer, self.expected(), self.rel, self.abs)
+            return right, extra if self.tell_direction or extra.startswith("the answer is not") else ""
         if self.kind == "expression":
             return _expression(answer, self.expected())
         return _choice(answer, self.expected(), self.choices)

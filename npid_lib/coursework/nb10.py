@@ -73,7 +73,7 @@ EXERCISES = (
              hint="with friction the low-frequency command is mostly the Coulomb level, the same "
                   "for every m1; without it? Run ex.figure5_sweep(friction=False) and look at "
                   "command_spread()."),
-    Exercise("10.4", "number", reduction_at_double_amplitude, abs=PREDICT_BAND_DB,
+    Exercise("10.4", "number", reduction_at_double_amplitude, abs=PREDICT_BAND_DB, tell_direction=False,
              hint="larger errors push q1 past q0, so k1 comes closer to m1 (the section without "
                   "friction); a prediction within 0.75 dB counts. Check it with "
                   "simulate_batch(m1=(0, 2), freq=(6,), amplitude=0.4)."),

@@ -12,7 +12,6 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.image import AxesImage  # noqa: E402
 
-from npid_lib.theory.design import paper_design
 from npid_lib.plots import sectors as plots  # noqa: E402
 from npid_lib.plots import style  # noqa: E402
 from npid_lib.theory import sectors  # noqa: E402
@@ -20,19 +19,7 @@ from npid_lib.paper import srv02b  # noqa: E402
 from npid_lib.theory.design import NPIDDesign  # noqa: E402
 
 
-@pytest.fixture(scope="module")
-def design():
-    return paper_design()
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
-
-
-def _rc_snapshot():
-    return {k: v for k, v in mpl.rcParams.copy().items() if k != "backend"}
+from plots_helpers import close_figures, design, rc_snapshot  # noqa: E402,F401 (fixtures)
 
 
 def test_plot_sectors_returns_its_artists(design):
@@ -59,18 +46,18 @@ def test_plot_sectors_returns_its_artists(design):
 
 
 def test_plot_sectors_restores_rcparams(design):
-    before = _rc_snapshot()
+    before = rc_snapshot()
     plots.plot_sectors(design)
     with style.style_context():
         assert mpl.rcParams["axes.grid"] is True
-    assert _rc_snapshot() == before
+    assert rc_snapshot() == before
 
 
 def test_plot_sectors_restores_rcparams_on_error(design):
-    before = _rc_snapshot()
+    before = rc_snapshot()
     with pytest.raises(ValueError, match="e_range"):
         plots.plot_sectors(design, e_range=(1.0, -1.0))
-    assert _rc_snapshot() == before
+    assert rc_snapshot() == before
 
 
 def test_plot_sectors_uses_the_given_axes(design):

@@ -9,7 +9,6 @@ from types import SimpleNamespace
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib as mpl  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -20,22 +19,9 @@ from npid_lib.plots import sectors as plots  # noqa: E402
 from npid_lib.plots import servo as plots_servo  # noqa: E402
 from npid_lib.plots import style  # noqa: E402
 from npid_lib.plots import theory as plots_theory  # noqa: E402
-from npid_lib.theory.design import paper_design  # noqa: E402
 
 
-@pytest.fixture(scope="module")
-def design():
-    return paper_design()
-
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
-
-
-def _rc_snapshot():
-    return {k: v for k, v in mpl.rcParams.copy().items() if k != "backend"}
+from plots_helpers import close_figures, design, rc_snapshot  # noqa: E402,F401 (fixtures)
 
 
 PLOTS_DIR = pathlib.Path(plots.__file__).parent
@@ -148,12 +134,12 @@ def test_every_helper_returns_a_list_of_its_artists():
         "plot_error_norm": lambda: plots_theory.plot_error_norm(sim.t, 1 + sim.t, x_bar=2.0, ultimate=3.0),
         "plot_curves": lambda: plots_theory.plot_curves(sim.t, [sim.e], ["e"], ax=ax, marks=[(1.0, 0.0, "p")]),
     }
-    before = _rc_snapshot()
+    before = rc_snapshot()
     for name, call in calls.items():
         out = call()
         assert isinstance(out, list) and out, name
         assert all(_is_artist(a) for a in out), (name, [type(a) for a in out if not _is_artist(a)])
-    assert _rc_snapshot() == before
+    assert rc_snapshot() == before
 
 
 def test_figures_draw_in_the_palette():

@@ -228,6 +228,29 @@ def rewrite_links(nbs: dict[str, dict]) -> int:
     return count
 
 
+def tagged_display_maths(nbs: dict[str, dict]) -> int:
+    """Write a tagged multi-line ``$$...\\tag{n}$$`` as an amsmath ``equation*``; return the count.
+
+    Sphinx wraps display maths that holds a line break in ``\\begin{split}``, where MathJax refuses
+    ``\\tag`` (JupyterLab's MathJax takes it as it is). An unnumbered ``equation*`` block is passed on unwrapped,
+    so the paper's own equation number stays beside the formula.
+    """
+    count = 0
+
+    def fix(m: re.Match) -> str:
+        nonlocal count
+        if "\\tag{" not in m[1] or "\\\\" not in m[1] or "$$" in m[1]:
+            return m[0]
+        count += 1
+        return "\n\\begin{equation*}\n" + m[1].strip() + "\n\\end{equation*}\n"
+
+    for nb in nbs.values():
+        for cell in nb["cells"]:
+            if cell["cell_type"] == "markdown":
+                cell["source"] = re.sub(r"^\$\$(.+?)\$\$[ \t]*$", fix, "".join(cell["source"]), flags=re.S | re.M)
+    return count
+
+
 def static_dashboards(nb: dict, name: str) -> int:
     """Drop the widget views (the snapshot stored with each stays) and say how to run it live."""
     found = 0
@@ -297,7 +320,8 @@ def config_yaml(edition: str) -> str:
         "tex2jax": {"inlineMath": [["\\(", "\\)"]], "displayMath": [["\\[", "\\]"]],
                     "processRefs": False, "processEnvironments": False},
         # the package ships the STIX-Web web fonts only
-        "HTML-CSS": {"availableFonts": [], "preferredFont": None, "webFont": "STIX-Web", "imageFont": None},
+        "HTML-CSS": {"availableFonts": [], "preferredFont": None, "webFont": "STIX-Web", "imageFont": None,
+                     "scale": 92},  # STIX sits large beside the theme's text
         "CommonHTML": {"linebreaks": {"automatic": True}},
         "menuSettings": {"zoom": "None"},
         "showMathMenu": False,
@@ -309,6 +333,8 @@ def config_yaml(edition: str) -> str:
             "mathjax2_config": mathjax2,
             "nb_ipywidgets_js": {},  # no require.js or widget manager from a CDN (see module docstring)
             "myst_heading_anchors": 4,
+            # the notebooks write display maths as $$...$$ inside a paragraph, as JupyterLab allows
+            "myst_dmath_double_inline": True,
             "html_show_copyright": False,
             "html_last_updated_fmt": None,
             "html_theme_options": {
@@ -362,6 +388,7 @@ def lay_out(edition: str) -> list[Chapter]:
     chs = chapters()
     nbs = student_editions(chs) if edition == "student" else instructor_editions(chs)
     rewrite_links(nbs)
+    tagged_display_maths(nbs)
     if SRC.exists():
         shutil.rmtree(SRC)
     (SRC / "_vendor").mkdir(parents=True)

@@ -6,12 +6,22 @@ STAMP  := $(VENV)/.installed
 PORT   ?= 8888
 # The folder make lab serves (make student serves student/).
 LAB_ROOT ?= notebooks
+# The book's edition (make book EDITION=instructor) and the folder make dashboards serves.
+EDITION ?= student
+BOOK_EDITIONS := student instructor
+DASHBOARD_ROOT ?= notebooks
+# A bad EDITION stops make book with one line (and exit status 2) before anything is built.
+ifneq ($(filter book,$(MAKECMDGOALS)),)
+ifneq ($(words $(EDITION)) $(filter $(BOOK_EDITIONS),$(EDITION)),1 $(strip $(EDITION)))
+$(error make book: EDITION must be student or instructor, not '$(EDITION)')
+endif
+endif
 # JupyterLab refuses to run as root without --allow-root (containers, CI machines).
 ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 SANITIZE := tests/nbval_sanitize.cfg
 NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with $(SANITIZE) -p no:cacheprovider
 
-.PHONY: lab test test-lib test-notebooks test-browser test-course assignments grade-check student benchmarks notebooks clean venv
+.PHONY: lab test test-lib test-notebooks test-browser test-course assignments grade-check student book dashboards benchmarks notebooks clean venv
 
 venv: $(STAMP)
 
@@ -52,6 +62,16 @@ test-notebooks: $(STAMP)
 ## Only the real-browser tests (JupyterLab + headless Chromium), with their timing printed.
 test-browser: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests/test_browser_*.py -p no:cacheprovider -s
+
+## make book: the course book, a static site of every notebook with its stored outputs (Jupyter Book),
+## into build/book/html/ (index.html); student edition, or EDITION=instructor with the solutions.
+book: $(STAMP)
+	$(BIN)/python book/build.py "$(EDITION)"
+
+## make dashboards: notebooks 12 and 13 as Voila apps on 127.0.0.1 with a fresh token (PORT=);
+## both URLs are printed. Code hidden, widgets live; a failing cell shows its traceback in the page.
+dashboards: $(STAMP)
+	@exec $(BIN)/python book/dashboards.py $(PORT) $(DASHBOARD_ROOT)
 
 ## Re-execute every notebook in place (fresh kernel, pinned environment) to refresh stored outputs.
 notebooks: $(STAMP)

@@ -1,0 +1,254 @@
+"""`make dashboards`: the dashboards as Voila apps, driven in headless Chromium.
+
+`make dashboards PORT=... DASHBOARD_ROOT=...` is started on a copy of the dashboard notebooks
+(found as book/build.py finds them) plus one notebook that fails on purpose. The test reads the
+URLs it prints (one per dashboard, with the token), checks that the token is required, and in
+a browser context that may reach only that server: each app is ready (figure painted, sliders
+shown) within 30 s, shows no code cell and none of its code, and its first slider, stepped with
+the keyboard and then dragged with the mouse, repaints the ipympl figure and changes the
+readout. The time from each slider step to the repaint is reported (stdout, record_property and
+``voila-timing.txt``), never asserted. The failing notebook shows its error in the page.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import queue
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+import urllib.error
+import urllib.request
+
+import pytest
+
+from browser_harness import (NOTEBOOKS, READOUT_SELECTOR, REPO, NotebookPage, browser, changed_pixels,  # noqa: F401
+                             drag_handle, free_port, median_ms)
+
+APP_READY_S = 30.0
+#: Voila 0.5.13's lab template links FontAwesome 5 (ipympl's toolbar icons) from a CDN. These two
+#: requests are refused like any other; the apps work without them (the toolbar icons are blank).
+#: Any other request outside the server fails the test.
+VOILA_TEMPLATE_CDN = ("https://cdn.jsdelivr.net/npm/@fortawesome/fontawesome-free@%5E5/css/all.min.css",
+                      "https://cdn.jsdelivr.net/npm/@fortawesome/fontawesome-free@%5E5/css/v4-shims.min.css")
+N_KEY_STEPS = 4
+BROKEN = "99-broken-dashboard.ipynb"
+BROKEN_MESSAGE = "this dashboard fails on purpose (test_browser_voila)"
+
+
+def _book_module():
+    spec = importlib.util.spec_from_file_location("npid_book_build", REPO / "book" / "build.py")
+    mod = sys.modules.get(spec.name)
+    if mod is None:
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = mod
+        spec.loader.exec_module(mod)
+    return mod
+
+
+def _broken_notebook() -> dict:
+    cells = [
+        {"cell_type": "markdown", "id": "title", "metadata": {}, "source": "# A dashboard whose build fails"},
+        {"cell_type": "code", "id": "fails", "metadata": {}, "execution_count": None, "outputs": [],
+         "source": f"raise ValueError({BROKEN_MESSAGE!r})"},
+    ]
+    return {"cells": cells, "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
+            "nbformat": 4, "nbformat_minor": 5}
+
+
+@pytest.fixture(scope="module")
+def voila(tmp_path_factory):
+    """(base URL, token, {notebook name: URL}, root): `make dashboards` on a copy, stopped at the end."""
+    apps = _book_module().dashboards(NOTEBOOKS)
+    assert [p.name[:2] for p in apps] == ["12", "13"], f"dashboards found: {apps}"
+    root = tmp_path_factory.mktemp("dashboards")
+    for nb in apps:
+        shutil.copy2(nb, root / nb.name)
+    (root / BROKEN).write_text(json.dumps(_broken_notebook()))
+    port = free_port()
+    runtime = tmp_path_factory.mktemp("jupyter-runtime")
+    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(runtime), JUPYTER_TOKEN="")
+    env.pop("MPLBACKEND", None)  # the apps' kernels use ipympl
+    proc = subprocess.Popen(["make", "--no-print-directory", "dashboards", f"PORT={port}", f"DASHBOARD_ROOT={root}"],
+                            cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    lines: queue.Queue = queue.Queue()
+    log: list[str] = []
+
+    def reader():
+        for ln in proc.stdout:
+            lines.put(ln)
+        lines.put("")
+
+    threading.Thread(target=reader, daemon=True).start()
+    try:
+        urls, deadline = {}, time.monotonic() + 60
+        while len(urls) < len(apps) and time.monotonic() < deadline:
+            try:
+                line = lines.get(timeout=max(0.01, deadline - time.monotonic()))
+            except queue.Empty:
+                break
+            if not line:
+                break
+            log.append(line)
+            m = re.search(rf"(http://127\.0\.0\.1:{port}/voila/render/([\w.-]+\.ipynb)\?token=([0-9a-f]+))", line)
+            if m:
+                urls[m[2]] = m[1]
+        assert sorted(urls) == [p.name for p in apps], "make dashboards did not print both URLs:\n" + "".join(log)
+        token = next(iter(urls.values())).split("token=")[1]
+        base = f"http://127.0.0.1:{port}/"
+        status = None
+        while status is None and time.monotonic() < deadline:  # the URLs are printed just before it listens
+            try:
+                with urllib.request.urlopen(f"{base}api/status?token={token}", timeout=5) as r:
+                    status = r.status
+            except urllib.error.HTTPError as e:
+                status = e.code
+            except OSError:
+                time.sleep(0.2)
+        assert status is not None, "Voila did not answer:\n" + "".join(log)
+        yield base, token, urls, root
+    finally:
+        try:
+            os.killpg(os.getpgid(proc.pid), signal.SIGTERM)
+            proc.wait(timeout=15)
+        except (ProcessLookupError, subprocess.TimeoutExpired):
+            try:
+                os.killpg(os.getpgid(proc.pid), signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+
+@pytest.fixture(scope="module")
+def local_only(browser, voila):
+    """A browser context that may reach only the Voila server; ``blocked`` lists the rest."""
+    base = voila[0]
+    context = browser.new_context(viewport={"width": 1500, "height": 1100})
+    blocked: list[str] = []
+
+    def guard(route):
+        url = route.request.url
+        if url.startswith((base, "ws://127.0.0.1", "data:", "blob:", "about:")):
+            route.continue_()
+        else:
+            if url not in VOILA_TEMPLATE_CDN:
+                blocked.append(url)
+            route.abort("blockedbyclient")
+
+    context.route("**/*", guard)
+    context.blocked = blocked
+    yield context
+    context.close()
+
+
+def test_the_token_is_required(voila):
+    base, token, urls, _ = voila
+    name = next(iter(urls))
+    req = urllib.request.Request(f"{base}voila/render/{name}")
+    opener = urllib.request.build_opener(_NoRedirect)
+    with pytest.raises(urllib.error.HTTPError) as refused:
+        opener.open(req, timeout=10)
+    assert refused.value.code in (302, 403), refused.value.code
+    assert len(token) >= 32
+
+
+class _NoRedirect(urllib.request.HTTPRedirectHandler):
+    def redirect_request(self, *args, **kwargs):
+        return None
+
+
+def _first_code_lines(name: str) -> list[str]:
+    """A distinctive line of each code cell of the notebook (none may show in the app)."""
+    cells = json.loads((NOTEBOOKS / name).read_text())["cells"]
+    prose = "".join("".join(c["source"]) for c in cells if c["cell_type"] == "markdown")  # may quote code
+    out = []
+    for c in cells:
+        if c["cell_type"] == "code":
+            lines = [ln.strip() for ln in "".join(c["source"]).splitlines()
+                     if len(ln.strip()) > 25 and not ln.strip().startswith("#") and ln.strip() not in prose]
+            out += lines[:1]
+    return out
+
+
+@pytest.mark.parametrize("prefix", ["12", "13"])
+def test_dashboard_app_in_browser(voila, local_only, prefix, record_property):
+    base, token, urls, root = voila
+    name = next(n for n in urls if n.startswith(prefix))
+    page = local_only.new_page()
+    page.set_default_timeout(APP_READY_S * 1000)
+    try:
+        t0 = time.monotonic()
+        page.goto(urls[name], wait_until="domcontentloaded")
+        nb = NotebookPage(page, name)
+        page.wait_for_selector(".widget-slider .noUi-handle", state="visible")
+        nb.wait_for_figure(timeout_ms=APP_READY_S * 1000, min_pixels=2000)
+        page.wait_for_selector(READOUT_SELECTOR)
+        ready_s = time.monotonic() - t0
+        assert ready_s <= APP_READY_S, f"{name} was ready after {ready_s:.1f} s"
+        page.wait_for_timeout(500)  # the first frame has landed
+
+        # no code: no code editor or prompt, and no line of the notebook's code in the text
+        assert page.locator(".jp-CodeCell .jp-InputArea-editor, .cm-editor, .jp-InputPrompt:visible").count() == 0
+        text = page.locator("body").inner_text()
+        shown = [ln for ln in _first_code_lines(name) if ln in text]
+        assert not shown, f"{name} shows code: {shown}"
+        assert "Traceback" not in text and "Error" not in page.locator(".jp-OutputArea").first.inner_text()
+
+        canvas = nb.figure_canvas()
+        before = canvas.screenshot()
+        readout0 = page.locator(READOUT_SELECTOR).first.inner_text()
+        slider = page.locator(".widget-slider").first
+        label = slider.locator(".widget-label").inner_text()
+        value = slider.locator(".widget-readout")
+        handle = slider.locator(".noUi-handle").first
+        handle.click()
+        page.wait_for_timeout(300)
+        times, text_times = [], []
+        for _ in range(N_KEY_STEPS):
+            v0 = value.inner_text()
+            times.append(nb.wait_for_canvas_change(lambda: page.keyboard.press("ArrowRight"), text_selector=READOUT_SELECTOR))
+            text_times.append(nb.last_text_ms)
+            assert value.inner_text() != v0, f"{name}: ArrowRight did not move {label!r}"
+        page.wait_for_timeout(500)
+        v_keys = value.inner_text()
+        drag_ms = nb.wait_for_canvas_change(lambda: drag_handle(page, slider, handle, 1 / 4), timeout_ms=10000)
+        page.wait_for_timeout(1000)  # the last frame of the drag has landed
+        v_drag = value.inner_text()
+        assert v_drag != v_keys, f"{name}: dragging {label!r} did not move it (still {v_drag})"
+        after = canvas.screenshot()
+        changed = changed_pixels(before, after)
+        assert changed > 500, f"{name}: the figure hardly changed ({changed} pixels)"
+        page.wait_for_function("([sel, t]) => document.querySelector(sel).innerText !== t", arg=[READOUT_SELECTOR, readout0])
+        assert local_only.blocked == [], f"{name} asked for something outside the server: {local_only.blocked}"
+        shots = root.parent / f"voila-{prefix}.png"
+        page.screenshot(path=str(shots))
+
+        median = median_ms(times)
+        record_property("app_ready_s", round(ready_s, 1))
+        record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
+        report = (f"Voila {name}: ready in {ready_s:.1f} s; first slider {label!r} step to repainted figure: "
+                  f"median {median:.0f} ms over {len(times)} key steps ({', '.join(f'{t:.0f}' for t in times)} ms; "
+                  f"readout changed after {', '.join(f'{t:.0f}' for t in text_times)} ms); mouse drag to {v_drag}: "
+                  f"first repaint {drag_ms:.0f} ms after pointerdown; {changed} canvas pixels changed; screenshot {shots}")
+        (root.parent / f"voila-timing-{prefix}.txt").write_text(report + "\n")
+        print(report)
+    finally:
+        page.close()
+
+
+def test_failing_dashboard_shows_its_error(voila, local_only):
+    base, token, _, _ = voila
+    page = local_only.new_page()
+    try:
+        page.goto(f"{base}voila/render/{BROKEN}?token={token}", wait_until="domcontentloaded", timeout=APP_READY_S * 1000)
+        page.wait_for_function("(m) => document.body.innerText.includes(m)", arg=BROKEN_MESSAGE, timeout=APP_READY_S * 1000)
+        text = page.locator("body").inner_text()
+        assert "ValueError" in text and BROKEN_MESSAGE in text
+        assert "Please run Voil" not in text  # the real error, not the hint to rerun with tracebacks
+    finally:
+        page.close()

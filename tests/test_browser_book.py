@@ -1,8 +1,9 @@
 """The course book (``make book``, book/build.py) in headless Chromium, with the network blocked.
 
-The book is built once (the fixture) when build/book/html/ is missing or older than a notebook,
-the README or the build script, then served from 127.0.0.1 by a small static file server. Every
-request the browser makes to anything but that server is refused and fails the test.
+The student edition is built once (the fixture) when build/book/html/ is missing, is the other
+edition, or is older than a notebook, the README or the build script; it is then served from
+127.0.0.1 by a small static file server. Every request the browser makes to anything but that
+server is refused and fails the test.
 
 Each page (the landing page and one per notebook in notebooks/) must load with no failed request;
 every image has loaded (naturalWidth > 0); MathJax has typeset every formula, leaving no raw TeX
@@ -49,7 +50,7 @@ book = _book_module()
 
 def _stale() -> bool:
     index = HTML / "index.html"
-    if not index.exists():
+    if not index.exists() or "(student edition)" not in index.read_text():  # e.g. after EDITION=instructor
         return True
     inputs = [*book.NOTEBOOKS.glob("*.ipynb"), book.README, REPO / "book" / "build.py", REPO / "book" / "npid-book.css"]
     return max(p.stat().st_mtime for p in inputs) > index.stat().st_mtime

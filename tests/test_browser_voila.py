@@ -4,7 +4,8 @@
 (found as book/build.py finds them) plus one notebook that fails on purpose. The test reads the
 URLs it prints (one per dashboard, with the token), checks that the token is required, and in
 a browser context that may reach only that server: each app is ready (figure painted, sliders
-shown) within 30 s, shows no code cell and none of its code, and its first slider, stepped with
+shown) within 30 s, shows no code cell and none of its code, loads nothing from the web (FontAwesome included), and
+its first slider, stepped with
 the keyboard and then dragged with the mouse, repaints the ipympl figure and changes the
 readout. The time from each slider step to the repaint is reported (stdout, record_property and
 ``voila-timing.txt``), never asserted. The failing notebook shows its error in the page.
@@ -31,11 +32,9 @@ from browser_harness import (NOTEBOOKS, READOUT_SELECTOR, REPO, NotebookPage, br
                              drag_handle, free_port, median_ms)
 
 APP_READY_S = 30.0
-#: Voila 0.5.13's lab template links FontAwesome 5 (ipympl's toolbar icons) from a CDN. These two
-#: requests are refused like any other; the apps work without them (the toolbar icons are blank).
-#: Any other request outside the server fails the test.
-VOILA_TEMPLATE_CDN = ("https://cdn.jsdelivr.net/npm/@fortawesome/fontawesome-free@%5E5/css/all.min.css",
-                      "https://cdn.jsdelivr.net/npm/@fortawesome/fontawesome-free@%5E5/css/v4-shims.min.css")
+#: Served by Voila from the "npid" template (book/voila-template/), not from a CDN.
+FONTAWESOME_CSS = ("voila/templates/npid/static/fontawesome/css/all.min.css",
+                   "voila/templates/npid/static/fontawesome/css/v4-shims.min.css")
 N_KEY_STEPS = 4
 BROKEN = "99-broken-dashboard.ipynb"
 BROKEN_MESSAGE = "this dashboard fails on purpose (test_browser_voila)"
@@ -136,12 +135,13 @@ def local_only(browser, voila):
         if url.startswith((base, "ws://127.0.0.1", "data:", "blob:", "about:")):
             route.continue_()
         else:
-            if url not in VOILA_TEMPLATE_CDN:
-                blocked.append(url)
+            blocked.append(url)
             route.abort("blockedbyclient")
 
+    loaded: list[str] = []
     context.route("**/*", guard)
-    context.blocked = blocked
+    context.on("response", lambda r: loaded.append(r.url) if r.ok else None)
+    context.blocked, context.loaded = blocked, loaded
     yield context
     context.close()
 
@@ -225,6 +225,12 @@ def test_dashboard_app_in_browser(voila, local_only, prefix, record_property):
         assert changed > 500, f"{name}: the figure hardly changed ({changed} pixels)"
         page.wait_for_function("([sel, t]) => document.querySelector(sel).innerText !== t", arg=[READOUT_SELECTOR, readout0])
         assert local_only.blocked == [], f"{name} asked for something outside the server: {local_only.blocked}"
+        for css in FONTAWESOME_CSS:  # the toolbar icons' stylesheets came from the server itself
+            assert any(u.startswith(base + css) for u in local_only.loaded), f"{css} was not loaded"
+        box = canvas.bounding_box()  # hover: ipympl's toolbar fades in, its icons FontAwesome glyphs
+        page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+        page.wait_for_function("() => [...document.fonts].some(f => f.family.includes('Font Awesome')"
+                               " && f.status === 'loaded')", timeout=10000)
         shots = root.parent / f"voila-{prefix}.png"
         page.screenshot(path=str(shots))
 

@@ -321,7 +321,8 @@ def config_yaml(edition: str) -> str:
                     "processRefs": False, "processEnvironments": False},
         # the package ships the STIX-Web web fonts only
         "HTML-CSS": {"availableFonts": [], "preferredFont": None, "webFont": "STIX-Web", "imageFont": None,
-                     "scale": 92},  # STIX sits large beside the theme's text
+                     "scale": 92,  # STIX sits large beside the theme's text
+                     "linebreaks": {"automatic": True}},  # long sympy results wrap, not cut off
         "CommonHTML": {"linebreaks": {"automatic": True}},
         "menuSettings": {"zoom": "None"},
         "showMathMenu": False,

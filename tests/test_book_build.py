@@ -107,7 +107,7 @@ def test_dashboards_keep_their_snapshot_and_say_how_to_run_live():
     assert book.static_dashboards(nb, "12-live-sweep.ipynb") == 1
     assert set(nb["cells"][0]["outputs"][0]["data"]) == {"image/png", "text/plain"}
     assert "make dashboards" in nb["cells"][1]["source"] and "widgets" not in nb["metadata"]
-    assert [p.name[:2] for p in book.dashboards()] == ["12", "13"]
+    assert {"12", "13"} <= {p.name[:2] for p in book.dashboards()}
 
 
 @pytest.mark.parametrize("edition", ["teacher", "student instructor", ""])

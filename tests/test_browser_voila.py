@@ -64,7 +64,7 @@ def _broken_notebook() -> dict:
 def voila(tmp_path_factory):
     """(base URL, token, {notebook name: URL}, root): `make dashboards` on a copy, stopped at the end."""
     apps = _book_module().dashboards(NOTEBOOKS)
-    assert [p.name[:2] for p in apps] == ["12", "13"], f"dashboards found: {apps}"
+    assert {"12", "13"} <= {p.name[:2] for p in apps}, f"dashboards found: {apps}"
     root = tmp_path_factory.mktemp("dashboards")
     for nb in apps:
         shutil.copy2(nb, root / nb.name)
@@ -175,10 +175,10 @@ def _first_code_lines(name: str) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("prefix", ["12", "13"])
-def test_dashboard_app_in_browser(voila, local_only, prefix, record_property):
+@pytest.mark.parametrize("name", [p.name for p in _book_module().dashboards(NOTEBOOKS)])
+def test_dashboard_app_in_browser(voila, local_only, name, record_property):
     base, token, urls, root = voila
-    name = next(n for n in urls if n.startswith(prefix))
+    prefix = name[:2]
     page = local_only.new_page()
     page.set_default_timeout(APP_READY_S * 1000)
     try:

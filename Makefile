@@ -59,7 +59,7 @@ test-lib: $(STAMP)
 test-notebooks: $(STAMP)
 	$(BIN)/python -m pytest $(NBVAL) notebooks
 
-## Only the real-browser tests (JupyterLab + headless Chromium), with their timing printed.
+## Only the real-browser tests (JupyterLab, the book, the Voila apps in headless Chromium), with their timing printed.
 test-browser: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests/test_browser_*.py -p no:cacheprovider -s
 

@@ -41,6 +41,7 @@ This module is numerical only (numpy, scipy and cvxpy); it draws nothing.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,6 +57,8 @@ Z90 = 1.6448536269514722
 LMI_OBJECTIVES = ("nominal", "trace")
 #: SDP solvers :func:`robust_lmi` may use (both pinned in environment.txt).
 LMI_SOLVERS = ("CLARABEL", "SCS")
+#: Their tolerances: SCS (first order) is asked for 1e-9 instead of its default 1e-4.
+_SOLVER_OPTIONS = {"CLARABEL": {}, "SCS": {"eps_abs": 1e-9, "eps_rel": 1e-9, "max_iters": 200_000}}
 #: Default LMI margin: Q_L(v) >= 1 I at every vertex, the paper's Q_L = I at its one plant.
 LMI_MARGIN = 1.0
 
@@ -319,7 +322,9 @@ def robust_lmi(box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED, K1=srv02b
     goal = cp.norm(P - scale * nominal.P, "fro") if objective == "nominal" else cp.trace(P)
     problem = cp.Problem(cp.Minimize(goal), constraints)
     try:
-        problem.solve(solver=getattr(cp, solver))
+        with warnings.catch_warnings():  # "solution may be inaccurate": the vertex check below decides
+            warnings.simplefilter("ignore", UserWarning)
+            problem.solve(solver=getattr(cp, solver), **_SOLVER_OPTIONS[solver])
     except cp.error.SolverError as exc:
         raise InfeasibleLMIError(f"solver: {solver} failed on the vertex LMI ({exc})") from None
     if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or P.value is None:

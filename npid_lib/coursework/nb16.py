@@ -62,7 +62,7 @@ EXERCISES = (
     Exercise("16.3", "choice", sector_changes_with_gain, choices=("yes", "no"),
              hint="B = b e_1, so Q_k1 = K1' B' P + P B K1 is b times a matrix that does not depend on b; "
                   "compare the norm-1 matrices (section 2)."),
-    Exercise("16.4", "number", paper_certified_scale, rel=1e-3,
+    Exercise("16.4", "number", paper_certified_scale, rel=5e-3,  # three figures: 0.106
              hint="boxes about the same centre are nested: bisect on rho with the vertex check of "
                   "robust.TABLE1_BOX.scaled(rho) (section 3), between 0 and 1; three figures are enough."),
     Exercise("16.5", "number", wide_box_high_gain_fraction, rel=2e-3,

@@ -97,7 +97,8 @@ class PlantSamples:
                             coulomb_torque=float(self.coulomb_torque[i]))
 
 
-def sample_plants(n: int, seed: int = SEED, distribution: str = "normal", box: robust.UncertaintyBox = robust.TABLE1_BOX,
+def sample_plants(n: int, seed: int = SEED, distribution: str = "normal",
+                  box: robust.UncertaintyBox = robust.TABLE1_BOX,
                   friction_half_range: float = FRICTION_HALF_RANGE) -> PlantSamples:
     """N plants from Table 1's ranges (see the module docstring for the distributions).
 

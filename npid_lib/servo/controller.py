@@ -26,6 +26,12 @@ Section 6 (Q_L = I), q0 of the paper (``published.Q0``), filter time constant 10
 tachometer quantization over about 10 samples while adding only 0.15 rad of lag at the
 15 rad/s top of Figure 5, far below the 0.324 s time-to-arrive of the sector boundary).
 
+The other laws the loop can run (the switched Eqn 17, the phase rule of Eqn 3, the
+Shahruz-Schwartz law of Eqn 2) and the near-zero-error chatter remedies are settings of the
+same dataclass (``law``, ``ss_*``, ``dead_zone_*``, ``hysteresis_q1``, ``q0_growth_error``);
+their definitions and the compiled :func:`~npid_lib.servo.laws.control_law` live in
+:mod:`npid_lib.servo.laws`. The defaults run the law above, bit for bit.
+
 This module is numerical only; it draws nothing.
 """
 from __future__ import annotations
@@ -34,12 +40,12 @@ import functools
 import math
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from .. import _checks
 from ..paper import published
 from ..paper.srv02b import K0_PRINTED, K1 as K1_PAPER
+from .laws import LAWS, check_law_settings, control_law, law_index, law_vector  # noqa: F401 (control_law re-exported)
 
 
 @functools.lru_cache(maxsize=1)
@@ -78,6 +84,21 @@ class ControllerParams:
     x_scale : (3,) tuple
         Units of [edot, e, int e] inside Eqn (35), each > 0 [1] (default 1, 1, 1: rad/s, rad,
         rad s; see the module docstring).
+    law : str
+        The control law, one of :data:`~npid_lib.servo.laws.LAWS` (default ``"smoothed_eqn35"``,
+        the law above; see :mod:`npid_lib.servo.laws` for Eqns 17, 3 and 2).
+    ss_mu, ss_g_p, ss_lambda : float
+        Shahruz-Schwartz parameters of Eqn (2), each >= 0: mu [1/rad], g_p [V/rad],
+        lambda [1/rad] (only with ``law="shahruz_schwartz_eqn2"``; 0 there is the linear PID).
+    dead_zone_e : float
+        Near-zero-error remedy: no high gain while |e| < dead_zone_e [rad], >= 0 (0: off).
+    dead_zone_q1 : float
+        Remedy: the switch needs q1f > dead_zone_q1 [state units], >= 0 (Eqns 35 and 17).
+    hysteresis_q1 : float
+        Remedy: on above dead_zone_q1 + hysteresis_q1, off at dead_zone_q1 [state units], >= 0.
+    q0_growth_error : float
+        Remedy: q0 grows as q0 q0_growth_error / |e| while |e| < q0_growth_error [rad], >= 0
+        (Eqn 35 only).
     """
 
     m1: float = 0.0
@@ -88,6 +109,14 @@ class ControllerParams:
     Q_k1: tuple = field(default_factory=_paper_Q_k1)
     delay_samples: int = 0
     x_scale: tuple = (1.0, 1.0, 1.0)
+    law: str = LAWS[0]
+    ss_mu: float = 0.0
+    ss_g_p: float = 0.0
+    ss_lambda: float = 0.0
+    dead_zone_e: float = 0.0
+    dead_zone_q1: float = 0.0
+    hysteresis_q1: float = 0.0
+    q0_growth_error: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "m1", _checks.nonnegative("m1", self.m1))
@@ -104,56 +133,26 @@ class ControllerParams:
         if not np.all(scale > 0):
             raise ValueError(f"x_scale: expected three positive unit factors, got {scale.tolist()}")
         object.__setattr__(self, "x_scale", tuple(scale.tolist()))
+        if not isinstance(self.law, str):
+            raise ValueError(f"law: expected one of {LAWS}, got {_checks.short(self.law)}")
+        for name in ("ss_mu", "ss_g_p", "ss_lambda", "dead_zone_e", "dead_zone_q1", "hysteresis_q1",
+                     "q0_growth_error"):
+            object.__setattr__(self, name, _checks.nonnegative(name, getattr(self, name)))
+        check_law_settings(self)
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """K0 (3,), K1 (3,), Q_k1 (3, 3) and x_scale (3,) as float arrays."""
         return np.array(self.K0), np.array(self.K1), np.array(self.Q_k1), np.array(self.x_scale)
 
+    @property
+    def law_index(self) -> int:
+        """Index of :attr:`law` in :data:`~npid_lib.servo.laws.LAWS` (the compiled loop's dispatch)."""
+        return law_index(self.law)
+
+    def law_vector(self) -> np.ndarray:
+        """The law's and the remedies' float parameters, packed for the compiled loop."""
+        return law_vector(self)
+
     def alpha(self, ts: float) -> float:
         """Filter coefficient 1 - exp(-Ts / tau) for sample period ts [s] (1 without filter)."""
         return 1.0 if self.q1_filter_tau == 0 else -math.expm1(-ts / self.q1_filter_tau)
-
-
-@numba.njit(cache=True)
-def control_law(ed, e, ie, q1f, alpha, K0, K1, Q, S, m1, q0, u_max):
-    """One sample of the NPID law (Eqns 6, 19, 20, 35) on measured errors.
-
-    Parameters
-    ----------
-    ed, e, ie : float
-        Measured edot [rad/s], e [rad], int e [rad s].
-    q1f : float
-        Filtered q1 from the previous sample.
-    alpha : float
-        Low-pass coefficient in (0, 1].
-    K0, K1 : (3,) arrays
-        Gains [V s/rad, V/rad, V/(rad s)].
-    Q : (3, 3) array
-        Q_k1 of Eqn (34).
-    S : (3,) array
-        Units of [edot, e, int e] inside Eqn (35) (``ControllerParams.x_scale``).
-    m1, q0 : float
-        Eqn (35) parameters.
-    u_max : float
-        Saturation [V].
-
-    Returns
-    -------
-    u, q1, q1f, k1 : float
-        Saturated command [V], raw and filtered q1, and the high-gain coefficient.
-    """
-    zd, ze, zi = S[0] * ed, S[1] * e, S[2] * ie
-    nrm = math.sqrt(zd * zd + ze * ze + zi * zi)
-    q1 = 0.0
-    if nrm > 0.0:
-        qf = (Q[0, 0] * zd * zd + Q[1, 1] * ze * ze + Q[2, 2] * zi * zi
-              + 2.0 * (Q[0, 1] * zd * ze + Q[0, 2] * zd * zi + Q[1, 2] * ze * zi))
-        q1 = qf / nrm
-    q1f = q1f + alpha * (q1 - q1f)
-    k1 = m1 * q1f / (q1f + q0) if q1f > 0.0 else 0.0
-    u = (K0[0] + k1 * K1[0]) * ed + (K0[1] + k1 * K1[1]) * e + (K0[2] + k1 * K1[2]) * ie
-    if u > u_max:
-        u = u_max
-    elif u < -u_max:
-        u = -u_max
-    return u, q1, q1f, k1

@@ -5,7 +5,8 @@ The loop, at each sample instant t_k = k Ts (k = 0 .. N-1, N = duration / Ts):
 1. the sensors read y and ydot (plus optional seeded noise), quantized by the ADC; with
    ``velocity_source="differenced"`` the velocity is instead the backward difference of the
    measured position;
-2. the controller (:mod:`npid_lib.servo.controller`) computes the saturated command u_k;
+2. the controller (:mod:`npid_lib.servo.controller`) computes the saturated command u_k with
+   its law (:mod:`npid_lib.servo.laws`: Eqn 35 by default, or Eqns 17, 3, 2);
 3. the amplifier applies u_{k - delay_samples} (0 V before the first) over [t_k, t_{k+1})
    through a zero-order hold, and the plant is propagated exactly
    (:func:`npid_lib.servo.plant.propagate`).
@@ -44,17 +45,19 @@ _NROWS = 11
 # v_s [rad/s], LuGre sigma0 and sigma1, saturation [V], sensor resolutions and ranges [rad, rad/s]
 _P_A, _P_B, _P_FC, _P_FS, _P_VS, _P_S0, _P_S1, _P_UMAX, _P_POT_LSB, _P_TACH_LSB, _P_POT_MAX, _P_TACH_MAX = range(12)
 # entries of the option vector: friction model index, sub-steps, quantize (0/1), delay [samples],
-# velocity source index (VELOCITY_SOURCES)
-_O_MODEL, _O_NSUB, _O_QUANTIZE, _O_DELAY, _O_VELOCITY = range(5)
+# velocity source index (VELOCITY_SOURCES), control law index (servo.laws.LAWS)
+_O_MODEL, _O_NSUB, _O_QUANTIZE, _O_DELAY, _O_VELOCITY, _O_LAW = range(6)
 
 
 @numba.njit(cache=True)
-def _loop(ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, m1, q0, alpha, ts, x0, out):
+def _loop(ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, L, m1, q0, alpha, ts, x0, out):
     a, b, fc, fs = plant[_P_A], plant[_P_B], plant[_P_FC], plant[_P_FS]
     vs, s0, s1, u_max = plant[_P_VS], plant[_P_S0], plant[_P_S1], plant[_P_UMAX]
     pot_lsb, tach_lsb, pot_max, tach_max = plant[_P_POT_LSB], plant[_P_TACH_LSB], plant[_P_POT_MAX], plant[_P_TACH_MAX]
     model, nsub, quantize, delay = opts[_O_MODEL], opts[_O_NSUB], opts[_O_QUANTIZE] != 0, opts[_O_DELAY]
     differenced = opts[_O_VELOCITY] == 1
+    law = opts[_O_LAW]
+    hg = False
     v, y, iy = x0[0], x0[1], x0[2]
     n = yd.size
     z = 0.0
@@ -74,7 +77,7 @@ def _loop(ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, m1, q0, alpha, ts, x0, out
             vm = (ym - out[_R_YM, k - 1]) / ts if k > 0 else 0.0
         e = yd[k] - ym
         ed = ydd[k] - vm
-        u, q1, q1f, k1 = control_law(ed, e, ie, q1f, alpha, K0, K1, Q, S, m1, q0, u_max)
+        u, q1, q1f, k1, hg, die = control_law(ed, e, ie, q1f, hg, alpha, K0, K1, Q, S, m1, q0, u_max, law, L)
         out[_R_YM, k] = ym
         out[_R_VM, k] = vm
         out[_R_U, k] = u
@@ -82,7 +85,7 @@ def _loop(ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, m1, q0, alpha, ts, x0, out
         out[_R_Q1F, k] = q1f
         out[_R_K1, k] = k1
         out[_R_IE, k] = ie
-        ie += ts * e
+        ie += ts * die
         j = k - delay
         ua = out[_R_U, j] if j >= 0 else 0.0
         out[_R_UA, k] = ua
@@ -95,13 +98,13 @@ def _loop(ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, m1, q0, alpha, ts, x0, out
 
 
 @numba.njit(cache=True, parallel=True)
-def _batch(m1s, q0s, fidx, ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, alphas, ts, x0, freqs, i0s, res):
+def _batch(m1s, q0s, fidx, ydd, yd, ny, nv, plant, opts, K0, K1, Q, S, L, alphas, ts, x0, freqs, i0s, res):
     n = yd.shape[1]
     t = ts * np.arange(n).astype(np.float64)
     for r in numba.prange(m1s.size):
         out = np.empty((_NROWS, n))
         f = fidx[r]
-        _loop(ydd[f], yd[f], ny, nv, plant, opts, K0, K1, Q, S, m1s[r], q0s[r], alphas[r], ts, x0, out)
+        _loop(ydd[f], yd[f], ny, nv, plant, opts, K0, K1, Q, S, L, m1s[r], q0s[r], alphas[r], ts, x0, out)
         e = yd[f] - out[_R_Y]
         window_metrics(t, e, out[_R_U], out[_R_K1], freqs[f], i0s[f], res[r])
 
@@ -115,7 +118,7 @@ def plant_vector(settings: RunSettings) -> tuple[np.ndarray, np.ndarray]:
                       servo.tach_range])
     model = FRICTION_MODELS.index(servo.friction_model) if settings.friction else 0
     opts = np.array([model, servo.substeps, int(settings.quantization), settings.controller.delay_samples,
-                     VELOCITY_SOURCES.index(servo.velocity_source)], dtype=np.int64)
+                     VELOCITY_SOURCES.index(servo.velocity_source), settings.controller.law_index], dtype=np.int64)
     return plant, opts
 
 
@@ -236,7 +239,8 @@ def simulate(reference: Reference | None = None, *, settings: RunSettings | None
     c = s.controller
     K0a, K1a, Qa, Sa = c.arrays()
     out = np.empty((_NROWS, n))
-    _loop(ydd, yd, ny, nv, plant, opts, K0a, K1a, Qa, Sa, c.m1, c.q0, c.alpha(s.ts), s.ts, np.array(s.x0), out)
+    _loop(ydd, yd, ny, nv, plant, opts, K0a, K1a, Qa, Sa, c.law_vector(), c.m1, c.q0, c.alpha(s.ts), s.ts,
+          np.array(s.x0), out)
     return SimResult(
         t=t, ydot_d=ydd, y_d=yd, int_y_d=Yd, y=out[_R_Y], ydot=out[_R_V], y_meas=out[_R_YM],
         ydot_meas=out[_R_VM], e=yd - out[_R_Y], e_meas=yd - out[_R_YM], int_e=out[_R_IE], u=out[_R_U],
@@ -316,8 +320,8 @@ def simulate_batch(
     res = np.empty((run_m1.size, 5))
     plant, opts = plant_vector(base)
     K0a, K1a, Qa, Sa = c.arrays()
-    _batch(run_m1, run_q0, run_f, ydd, yd, ny, nv, plant, opts, K0a, K1a, Qa, Sa, alphas, base.ts, np.array(base.x0),
-           freqs, i0s, res)
+    _batch(run_m1, run_q0, run_f, ydd, yd, ny, nv, plant, opts, K0a, K1a, Qa, Sa, c.law_vector(), alphas, base.ts,
+           np.array(base.x0), freqs, i0s, res)
     shape = (m1s.size, q0s.size, freqs.size)
     metrics = {k: res[:, j].reshape(shape) for j, k in enumerate(METRIC_KEYS)}
     summary = base.summary()

@@ -31,6 +31,10 @@ guides                 ``0.35``     zero lines, axes of the state plane, where a
                                     window starts, the m1 level of k1
 bands                  ``0.9``      frequency bands the paper's statements name
 low gain / background  ``#ffffff``  the low-gain part of Figure 8, label backgrounds
+controllers compared   PID, browns, the controller comparison (notebook 15): linear PID grey,
+                       pink, olive, linear high gain m1 = 1, 2, 5 in ``#c49c94``,
+                       indigo, NPID ``#8c564b``, ``#5a3825``; Eqn (3) ``#e377c2``; Eqn (2)
+                                    ``#bcbd22``; Eqn (17) ``#393b79``; Eqn (35) NPID blue
 =====================  ===========  =====================================================
 
 Every literal colour of a role is written once, below; other modules import the names.
@@ -95,6 +99,18 @@ LABEL_COLOR = "0.25"
 EDGE_COLOR = "0.5"
 #: Opacity of shaded time intervals (stuck, high gain on) [1].
 SHADE_ALPHA = 0.6
+
+#: One colour per controller of the comparison (``experiments.controllers.CONTROLLER_NAMES``).
+CONTROLLER_COLORS = {
+    "linear_pid": PID_COLOR,
+    "linear_high_gain_m1_1": "#c49c94",
+    "linear_high_gain_m1_2": "#8c564b",
+    "linear_high_gain_m1_5": "#5a3825",
+    "phase_rule_eqn3": "#e377c2",
+    "shahruz_schwartz_eqn2": "#bcbd22",
+    "switched_eqn17": "#393b79",
+    "smoothed_eqn35": NPID_COLOR,
+}
 
 #: Every role by name (for legends, readouts and tests).
 PALETTE = {

@@ -81,5 +81,5 @@ def remedies(study: ChatterStudy, ax=None) -> list:
         ax.set_yticks(y, [r.name.replace("+", " + ") for r in rows], fontsize=7.5)
         ax.invert_yaxis()
         ax.set_xlabel("chatter reduction against the Figure 4 setting [%]")
-        ax.legend(loc="lower right")
+        ax.legend(loc="center right")
     return arts

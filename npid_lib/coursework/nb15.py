@@ -1,0 +1,71 @@
+"""Exercises of notebook 15 (every NPID law and linear high gain on one servo; Kusik's chatter remedies).
+
+Answers computed from the linear analysis (:mod:`npid_lib.theory.linear_high_gain`), the
+comparison (:mod:`npid_lib.experiments.controllers`) and the remedies
+(:mod:`npid_lib.experiments.chatter`).
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+from ..experiments import chatter
+from ..experiments.controllers import controller, figure4_run
+from ..servo.metrics import run_summary
+from ..servo.plant import ServoParams
+from ..theory.linear_high_gain import analyse_gain
+from .feedback import Exercise
+
+#: Exercise 15.1: the m1 of the linear high gain whose continuous phase margin is asked for.
+PM_M1 = 5.0
+#: Exercise 15.2: the m1 whose noise-to-command RMS is asked for.
+NOISE_M1 = 2.0
+#: Exercise 15.4: the remedies combined.
+COMBINATION = ("quiet_sensors", "sample_rate_4_khz")
+
+
+@lru_cache(maxsize=None)
+def _analysis(m1: float):
+    s = ServoParams()
+    return analyse_gain(m1, s.pot_lsb, s.tach_lsb)
+
+
+def phase_margin_deg() -> float:
+    """Continuous phase margin of kp = 33.33 (1 + PM_M1), loop broken at the plant input [deg]."""
+    return _analysis(PM_M1).margins_continuous["phase_margin_deg"]
+
+
+def noise_rms_command_V() -> float:
+    """RMS command from one ADC level of white noise on both sensors, kp = 33.33 (1 + NOISE_M1), 1 ms [V]."""
+    return _analysis(NOISE_M1).noise_rms_command_V
+
+
+def phase_rule_chatters_more() -> str:
+    """"more" when Eqn (3) chatters more than Eqn (35) at the Figure 4 setting, else "less"."""
+    c3 = run_summary(figure4_run(controller("phase_rule_eqn3")))["chatter_V"]
+    c35 = run_summary(figure4_run(controller("smoothed_eqn35")))["chatter_V"]
+    return "more" if c3 > c35 else "less"
+
+
+def combination_reduction() -> float:
+    """Chatter reduction [fraction] of :data:`COMBINATION` against the Figure 4 setting."""
+    base = chatter.chatter_on_grid(chatter.remedied_run(()))
+    return 1.0 - chatter.chatter_on_grid(chatter.remedied_run(COMBINATION)) / base
+
+
+EXERCISES = (
+    Exercise("15.1", "number", phase_margin_deg, rel=2e-3,
+             hint="build L(s) = (kd s + kp + ki/s) b / (s (s + a0)) with control.tf, kp = 33.33 (1 + m1), "
+                  "and take the phase margin of control.stability_margins (degrees); the loop is broken at "
+                  "the plant input, and it is the continuous loop that is asked for."),
+    Exercise("15.2", "number", noise_rms_command_V, rel=0.03,
+             hint="either the H2 gains of section 2 (analyse_gain(...).noise_rms_command_V) or a long seeded "
+                  "run with a zero reference, friction and quantization off and noise on (K0 with kp raised, "
+                  "m1 = 0): the RMS of u after the transient, in volts."),
+    Exercise("15.3", "choice", phase_rule_chatters_more, choices=("more", "less"),
+             hint="run figure4_run(controller(name)) for 'phase_rule_eqn3' and 'smoothed_eqn35' and compare "
+                  "run_summary(...)['chatter_V']; think first about what sgn(e) = sgn(edot) does when e and "
+                  "edot are a few quantization levels."),
+    Exercise("15.4", "number", combination_reduction, rel=1e-6,
+             hint="1 - chatter / baseline chatter, both with chatter.chatter_on_grid (the 4 kHz run is "
+                  "averaged to 1 ms first) of chatter.remedied_run(names); a fraction, not a per cent."),
+)

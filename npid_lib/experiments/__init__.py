@@ -9,11 +9,13 @@
 ``effective_gain``     why the reduction is below proportional
 ``no_friction``        what NPID buys without friction: the ideal k1 = m1 law beside Eqn (35)
 ``live_sweep``         the numbers behind the live-sweep dashboard (notebook 12)
+``controllers``        every law the paper names and linear high gain on one servo (notebook 15)
+``chatter``            Kusik's chatter remedies against the Figure 4 setting (notebook 15)
 =====================  ===========================================================
 
 The public names of the first seven are gathered here (``from npid_lib import experiments as ex;
 ex.table2()``), with :func:`~npid_lib.servo.metrics.chatter_index`; ``live_sweep`` is imported
-as a module.
+as a module, and so are ``controllers`` and ``chatter``.
 """
 from ..servo.metrics import chatter_index
 from .choices import (AMPLITUDE_RAD, DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_FREQ_RAD_S, FIGURE4_M1,

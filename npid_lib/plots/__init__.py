@@ -10,6 +10,7 @@ Modules
 ``theory``       the theory notebooks' curves (phase rule, Lyapunov function, error norm)
 ``augmentation`` notebook 05's state panels of ideal-loop runs (integral control)
 ``live_sweep``   the live sweep's figure (:class:`~npid_lib.plots.live_sweep.LiveSweepArtists`)
+``controllers``  the controller comparison and the chatter remedies (notebook 15)
 
 Conventions of every helper
 ---------------------------

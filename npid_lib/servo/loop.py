@@ -220,7 +220,8 @@ def simulate(reference: Reference | None = None, *, settings: RunSettings | None
     **changes
         Flat settings on top of ``settings``, as for :meth:`RunSettings.make`: ``freq``
         [rad/s], ``amplitude`` [rad], ``duration`` [s], ``ts`` [s], ``m1``, ``q0``,
-        ``q1_filter_tau`` [s], ``delay_samples``, ``K0``, ``K1``, ``friction``,
+        ``q1_filter_tau`` [s], ``delay_samples``, ``K0``, ``K1``, ``law`` (and its ``ss_*`` and
+        remedy settings, :mod:`npid_lib.servo.laws`), ``friction``,
         ``quantization``, ``noise``, ``seed``, ``u_max`` [V], ``servo``, ``controller``,
         ``x0`` [rad/s, rad, rad s].
 

@@ -164,7 +164,8 @@ class RunSettings:
         Keywords: the fields of this class; ``freq`` [rad/s] and ``amplitude`` [rad] of a
         sinusoid reference (replacing the reference by ``Sinusoid(amplitude, freq)``, keeping
         the other of the two from a sinusoid ``base``); the controller's ``m1``, ``q0``,
-        ``q1_filter_tau``, ``delay_samples``, ``K0``, ``K1``, ``Q_k1``; the servo's ``u_max``
+        ``q1_filter_tau``, ``delay_samples``, ``K0``, ``K1``, ``Q_k1``, ``law`` and the law's
+        and remedies' settings (:mod:`npid_lib.servo.laws`); the servo's ``u_max``
         [V]. ``None`` for ``reference``, ``u_max``, ``K0``, ``K1`` means "the default".
 
         Raises

@@ -7,5 +7,7 @@
 * :mod:`.regulator` - simulate: the ideal continuous-time NPID loop (Theorems 1 and 2), built on
   :mod:`.ideal_loop` (its right-hand side) and :mod:`.switching` (crossings and Filippov sliding).
 * :mod:`.phase_rule` - the phase-based rule of Eqn (3) on a mass-spring-damper.
+* :mod:`.linear_high_gain` - the PID with kp = 33.33 (1 + m1) as a linear loop: poles, margins,
+  overshoot, tracking and noise-to-command gains (python-control).
 * :mod:`.segments` - one solve_ivp segment up to its first event, shared by the switched simulators.
 """

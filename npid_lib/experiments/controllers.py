@@ -5,7 +5,9 @@ run by the same compiled loop on the same servo (friction, 12-bit quantization, 
 the same references and metrics:
 
 * the **Figure 5 sweep**: 0.2 rad sinusoids at 1-15 rad/s, RMS error, RMS and peak command
-  (:func:`~npid_lib.servo.loop.simulate_batch`, no noise, as Figures 5-7);
+  (no noise, as Figures 5-7; one :func:`~npid_lib.servo.loop.simulate` run per frequency, the
+  runs :func:`~npid_lib.servo.loop.simulate_batch` would make: the sweep is 15 runs of about
+  2 ms, and a clean clone then compiles only the single-run loop, not the parallel batch);
 * **Table 2's residual**: the sweep's residual at :data:`~npid_lib.experiments.choices.TABLE2_FREQ_RAD_S`
   (the run :func:`~npid_lib.experiments.table2.table2` makes);
 * a **step** of :data:`STEP_RAD` (Figure 5's amplitude) from rest: overshoot and peak command;
@@ -38,8 +40,8 @@ import numpy as np
 
 from ..paper import published
 from ..servo.controller import ControllerParams
-from ..servo.loop import simulate, simulate_batch
-from ..servo.metrics import run_summary
+from ..servo.loop import simulate
+from ..servo.metrics import METRIC_KEYS, run_summary, steady_state_metrics
 from ..theory.linear_high_gain import HIGH_GAIN_M1, high_gain_K0
 from ..theory.references import Step
 from .choices import (AMPLITUDE_RAD, DURATION_S, FIGURE4_AMPLITUDE_RAD, FIGURE4_FREQ_RAD_S, FIGURE4_M1,
@@ -180,18 +182,19 @@ class ControllerResult:
 def run_controller(name: str, freq=FREQUENCIES_RAD_S) -> ControllerResult:
     """The sweep, Table 2's residual, the step and the Figure 4 chatter of one controller."""
     ctrl = controller(name)
-    b = simulate_batch(m1=(ctrl.m1,), freq=freq, amplitude=AMPLITUDE_RAD, duration=DURATION_S, settle=SETTLE_S,
-                       controller=ctrl)
-    g = {k: v[0, 0, :] for k, v in b.metrics().items()}
-    i = np.flatnonzero(np.isclose(b.freq, TABLE2_FREQ_RAD_S))
-    if i.size:
-        residual = float(g["residual_rad"][i[0]])
-    else:  # the sweep misses Table 2's frequency: one more run
-        residual = float(simulate_batch(m1=(ctrl.m1,), freq=(TABLE2_FREQ_RAD_S,), amplitude=AMPLITUDE_RAD,
-                                        duration=DURATION_S, settle=SETTLE_S, controller=ctrl).residual_rad[0, 0, 0])
+    freqs = np.atleast_1d(np.asarray(freq, dtype=float)).ravel()
+
+    def metrics(w: float) -> dict:
+        return steady_state_metrics(simulate(freq=float(w), amplitude=AMPLITUDE_RAD, duration=DURATION_S,
+                                             settle=SETTLE_S, controller=ctrl))
+
+    rows = [metrics(w) for w in freqs]
+    g = {k: np.array([r[k] for r in rows]) for k in METRIC_KEYS}
+    i = np.flatnonzero(np.isclose(freqs, TABLE2_FREQ_RAD_S))
+    residual = float(g["residual_rad"][i[0]]) if i.size else metrics(TABLE2_FREQ_RAD_S)["residual_rad"]
     step = _step_metrics(ctrl)
     f4 = run_summary(figure4_run(ctrl), SETTLE_S)
-    return ControllerResult(name=name, controller=ctrl, frequency_rad_s=b.freq, rms_error_rad=g["rms_error_rad"],
+    return ControllerResult(name=name, controller=ctrl, frequency_rad_s=freqs, rms_error_rad=g["rms_error_rad"],
                             rms_command_V=g["rms_command_V"], max_command_V=g["max_command_V"],
                             sweep_residual_rad=g["residual_rad"], residual_rad=residual,
                             step_overshoot=step["overshoot"], step_max_command_V=step["max_command_V"],

@@ -136,10 +136,10 @@ def _margins(L) -> dict:
         if l_nyq.real < 0 and abs(l_nyq.imag) < 1e-9 * abs(l_nyq):
             gms, wpcs = np.append(gms, 1.0 / abs(l_nyq)), np.append(wpcs, np.pi / dt)
         w = np.logspace(-2, np.log10(np.pi / dt), 4000)
-        lw = np.array([complex(L(np.exp(1j * x * dt))) for x in w])
+        lw = np.asarray(L(np.exp(1j * w * dt)), dtype=complex).ravel()
     else:
         w = np.logspace(-2, 5, 4000)
-        lw = np.array([complex(L(1j * x)) for x in w])
+        lw = np.asarray(L(1j * w), dtype=complex).ravel()
     up = gms > 1.0
     lo = gms < 1.0
     upper = float(gms[up].min()) if up.any() else float("inf")
@@ -270,7 +270,7 @@ def analyse_gain(m1: float, noise_pot_rad: float, noise_tach_rad_s: float, ts: f
     ov_d, peak = _step(cl_d[[0, 1], 1], ts)
     L = loop_transfer_function(K, None, a0=a0, b=b)
     s = 1j * w
-    Lw = np.array([complex(L(x)) for x in s])
+    Lw = np.asarray(L(s), dtype=complex).ravel()
     S = 1.0 / (1.0 + Lw)
     kd, kp, ki = K
     C = kd * s + kp + ki / s

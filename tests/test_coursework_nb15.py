@@ -33,14 +33,14 @@ def test_15_1_is_the_phase_margin_of_the_stiff_loop(capsys):
 
 def test_15_2_is_the_simulated_noise_command(capsys):
     servo = ServoParams()
-    run = simulate(Sinusoid(0.0, 1.0), K0=(2.778, 99.99, 100.0), m1=0.0, friction=False, quantization=False,
+    run = simulate(Sinusoid(0.0, 1.0), K0=(2.778, 133.32, 100.0), m1=0.0, friction=False, quantization=False,
                    noise=True, seed=5, duration=60.0)
     rms = float(np.sqrt(np.mean(run.u[5000:] ** 2)))
     value = exercise("15.2").expected()
     assert value == pytest.approx(rms, rel=0.03)
     assert check("15.2", rms)  # a simulation answer is accepted
-    assert servo.pot_lsb * 99.99 < value  # more than the potentiometer noise through kp alone
-    not_yet_without_answer(capsys, "15.2", servo.pot_lsb * 99.99, value)  # pot noise times kp only
+    assert servo.pot_lsb * 133.32 < value  # more than the potentiometer noise through kp alone
+    not_yet_without_answer(capsys, "15.2", servo.pot_lsb * 133.32, value)  # pot noise times kp only
 
 
 def test_15_3_phase_rule_chatters_more(capsys):

@@ -18,7 +18,7 @@ from .feedback import Exercise
 #: Exercise 15.1: the m1 of the linear high gain whose continuous phase margin is asked for.
 PM_M1 = 5.0
 #: Exercise 15.2: the m1 whose noise-to-command RMS is asked for.
-NOISE_M1 = 2.0
+NOISE_M1 = 3.0
 #: Exercise 15.4: the remedies combined.
 COMBINATION = ("quiet_sensors", "sample_rate_4_khz")
 

@@ -1,4 +1,4 @@
-"""Kusik's chatter remedies measured on the simulated servo, against the Figure 4 setting (Section 6.1; beyond the paper).
+"""Kusik's chatter remedies measured on the simulated servo against the Figure 4 setting (Section 6.1; beyond).
 
 Section 6.1: chatter "arises with non-ideal attributes of the system: sensor quantization and
 other noise and sampling delay. By optimizing sensor characteristics and sample rate, and

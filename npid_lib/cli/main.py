@@ -24,6 +24,7 @@ COMMAND_MODULES = [
     "npid_lib.cli.design",
     "npid_lib.cli.simulate",
     "npid_lib.cli.reproduce",
+    "npid_lib.cli.calibrate",
 ]
 
 

@@ -1,0 +1,197 @@
+"""The hypothesis table of issue 12: each reading of an unstated choice alone, the best combinations,
+what each meets and breaks, which readings work against each other, and the winner with its band.
+
+Built on :mod:`npid_lib.experiments.calibration` (the readings, the PID-only fit and the
+claims). Every row is one :class:`~npid_lib.experiments.calibration.Outcome`: a model fitted on
+PID evidence (0 or 1 parameter) and every claim simulated out of sample.
+
+Rows, in order
+    * ``table1``: the simulator's defaults (no reading changed, nothing fitted);
+    * each reading alone, friction at Table 1 (0 fitted; ``friction=fitted`` is 1);
+    * each reading with the friction fitted to Table 2's PID row (1 fitted);
+    * every combination of the units, velocity, noise and q1-filter readings with the friction
+      fitted (the Table 2 reference at its prior), of which the best are listed.
+
+The winner is the row meeting most claims with fewest fitted parameters (ties: the smallest
+sum of error over tolerance). Its uncertainty is :func:`profile`: what the PID evidence leaves
+free -- stiction between :data:`~npid_lib.experiments.calibration.STATIC_RATIO_BOUNDS`, the noise
+level, the Table 2 reference -- moved point by point with the friction refitted each time, and
+the band of every prediction across them.
+
+This module is numbers only; it draws nothing.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .calibration import (CHOICES, CLAIMS, NPID_CLAIMS, PID_CHECKS, READINGS, STATIC_RATIO_BOUNDS, TABLE1_READINGS, Model,
+                          Outcome, outcome)
+
+#: Choices combined exhaustively (with the friction fitted) for the best combinations.
+COMBINED_CHOICES = ("units", "velocity", "noise", "q1_filter")
+#: Rows of the best combinations listed in the table.
+N_BEST = 5
+#: The profile's points: stiction ratios [1], noise levels [ADC levels] (only if the noise reading is on).
+PROFILE_STATIC_RATIOS = tuple(float(v) for v in np.linspace(*STATIC_RATIO_BOUNDS, 5))
+PROFILE_NOISE_LSB = (0.5, 1.0, 2.0)
+
+
+def _model(**readings) -> Model:
+    return Model(tuple(readings.items()))
+
+
+@dataclass
+class HypothesisTable:
+    """The rows of the hypothesis table, the winner, and the readings that work against each other.
+
+    Attributes
+    ----------
+    rows : list of (str, Outcome)
+        (kind, outcome): kind is ``"baseline"``, ``"alone"``, ``"alone, friction fitted"`` or
+        ``"combination"``.
+    winner : Outcome
+    exclusive : dict
+        Choice -> its readings: readings of one choice exclude each other by definition.
+    antagonisms : list of dict
+        ``readings`` (two), ``claims`` broken together that each met alone (friction fitted).
+    pid_incompatible : list of (str, str)
+        (reading, PID check) where every row holding the reading breaks that PID-only bound.
+    never_met : list of str
+        NPID claims that no row meets.
+    never_together : list of tuple
+        Pairs of NPID claims, each met by some row, that no row meets together.
+    """
+
+    rows: list
+    winner: Outcome
+    exclusive: dict
+    antagonisms: list
+    pid_incompatible: list
+    never_met: list
+    never_together: list
+
+    def summary(self) -> list[dict]:
+        """One dict per row: name, kind, fitted_parameters, claims_met, claims_total, met, broken."""
+        return [dict(name=o.model.name, kind=kind, fitted_parameters=o.model.fitted_parameters,
+                     claims_met=o.claims_met, claims_total=o.claims_total,
+                     met=[k for k in o.tested if o.met(k)], broken=[k for k in o.tested if not o.met(k)],
+                     coulomb_scale=o.model.coulomb_scale)
+                for kind, o in self.rows]
+
+
+def hypothesis_table() -> HypothesisTable:
+    """Build the table (about 50 fitted-and-simulated models; some 20-30 s on 2 cores)."""
+    cache: dict = {}
+
+    def run(model: Model) -> Outcome:
+        if model not in cache:
+            cache[model] = outcome(model)
+        return cache[model]
+
+    rows = [("baseline", run(Model()))]
+    for c in CHOICES:
+        for r in READINGS[c][1:]:
+            rows.append(("alone", run(_model(**{c: r.name}))))
+    for c in CHOICES:
+        for r in READINGS[c][1:]:
+            if c != "friction":
+                rows.append(("alone, friction fitted", run(_model(**{c: r.name}, friction="fitted"))))
+    combos = []
+    for names in itertools.product(*(tuple(r.name for r in READINGS[c]) for c in COMBINED_CHOICES)):
+        readings = dict(zip(COMBINED_CHOICES, names))
+        if sum(n != TABLE1_READINGS[c] for c, n in readings.items()) >= 2:
+            combos.append(run(_model(**readings, friction="fitted")))
+    combos.sort(key=Outcome.score)
+    rows += [("combination", o) for o in combos[:N_BEST]]
+    every = list(cache.values())
+    winner = min(every, key=Outcome.score)
+    return HypothesisTable(rows=rows, winner=winner, exclusive={c: [r.name for r in rs] for c, rs in READINGS.items()},
+                           antagonisms=_antagonisms(cache), pid_incompatible=_pid_incompatible(every),
+                           never_met=_never_met(every),
+                           never_together=_never_together(every))
+
+
+def _antagonisms(cache: dict) -> list[dict]:
+    """Pairs of readings (friction fitted) that break together claims each met alone."""
+    single = {}
+    for m, o in cache.items():
+        ch = {c: n for c, n in m.changed.items() if c != "friction"}
+        if m["friction"] == "fitted" and len(ch) == 1 and m.static_ratio == 1.0:
+            single[next(iter(ch.items()))] = o
+    found = []
+    for m, o in cache.items():
+        ch = {c: n for c, n in m.changed.items() if c != "friction"}
+        if m["friction"] != "fitted" or len(ch) != 2:
+            continue
+        a, b = ch.items()
+        if a in single and b in single:
+            lost = [k for k in o.tested if single[a].met(k) and single[b].met(k) and not o.met(k)]
+            if lost:
+                found.append(dict(readings=[f"{a[0]}={a[1]}", f"{b[0]}={b[1]}"], claims=lost))
+    return found
+
+
+def _pid_incompatible(outcomes: list) -> list[tuple]:
+    found = []
+    for c in CHOICES:
+        for r in READINGS[c]:
+            holding = [o for o in outcomes if o.model[c] == r.name]
+            for check in PID_CHECKS:
+                if holding and not any(o.met(check.key) for o in holding):
+                    found.append((f"{c}={r.name}", check.key))
+    return found
+
+
+def _never_met(outcomes: list) -> list[str]:
+    return [c.key for c in NPID_CLAIMS if not any(o.met(c.key) for o in outcomes)]
+
+
+def _never_together(outcomes: list) -> list[tuple]:
+    keys = [k for k in (c.key for c in NPID_CLAIMS) if k not in _never_met(outcomes)]
+    return [(a, b) for a, b in itertools.combinations(keys, 2)
+            if not any(o.met(a) and o.met(b) for o in outcomes)]
+
+
+@dataclass
+class Profile:
+    """The winner's predictions across what the PID evidence leaves free.
+
+    Attributes
+    ----------
+    points : list of Outcome
+        The winner re-fitted at each profile point (stiction, noise level, Table 2 reference).
+    low, high : dict
+        Claim key -> smallest and largest value over the points.
+    coulomb_scale : (float, float)
+        Range of the fitted Coulomb level over the points [x Table 1].
+    """
+
+    points: list
+    low: dict
+    high: dict
+    coulomb_scale: tuple
+
+
+def profile(winner: Outcome) -> Profile:
+    """Move what the PID evidence does not pin, refit the friction at each point, and collect the band.
+
+    The points: stiction ratio F_s / F_c over :data:`PROFILE_STATIC_RATIOS` (physical bound
+    1-2); with the noise reading on, its level over :data:`PROFILE_NOISE_LSB`; each Table 2
+    reference reading. Each is one reading moved at a time from the winner.
+    """
+    base = winner.model
+    models = [replace(base, static_ratio=v) for v in PROFILE_STATIC_RATIOS]
+    if base["noise"] != "none":
+        models += [replace(base, noise_lsb=v) for v in PROFILE_NOISE_LSB]
+    ref = dict(base.readings)
+    for r in READINGS["table2_reference"]:
+        models.append(replace(base, readings=tuple({**ref, "table2_reference": r.name}.items())))
+    points = [outcome(replace(m, coulomb_scale=1.0)) for m in models]
+    keys = list(CLAIMS)
+    low = {k: min(p.values[k] for p in points) for k in keys}
+    high = {k: max(p.values[k] for p in points) for k in keys}
+    scales = [p.model.coulomb_scale for p in points]
+    return Profile(points=points, low=low, high=high, coulomb_scale=(min(scales), max(scales)))

@@ -156,12 +156,12 @@ def _figure(figsize):
 def _figure4_step(out: Path, store: dict) -> list[Path]:
     from .plots import experiments as pe
 
-    runs = ex.figure4_runs()
+    runs = ex.figure4_runs(settings=store["settings"])
     fig = _figure((8.0, 8.2))
     pe.figure4(runs, fig=fig)
     files = save_figure(fig, out / "figure4")
     keys = list(runs.summary["pid"])
-    summary = {"frequency_rad_s": runs.freq, "amplitude_rad": runs.amplitude, "m1": runs.settings["m1"],
+    summary = {"model": store["model"], "frequency_rad_s": runs.freq, "amplitude_rad": runs.amplitude, "m1": runs.settings["m1"],
                "noise": runs.settings["noise"], "window_start_s": runs.window_start_s,
                "pid": runs.summary["pid"], "npid": runs.summary["npid"],
                "chatter_sources_V": {k: {"pid": v[0], "npid": v[1]} for k, v in runs.chatter_sources.items()}}
@@ -173,12 +173,12 @@ def _figure4_step(out: Path, store: dict) -> list[Path]:
 
 
 def _figure5_step(out: Path, store: dict) -> list[Path]:
-    sweep = ex.figure5_sweep()
+    sweep = ex.figure5_sweep(settings=store["settings"])
     store["sweep"] = sweep
     data = {"frequency_rad_s": sweep.frequency_rad_s, "m1": sweep.m1, "rms_error_rad": sweep.rms_error_rad,
             "rms_command_V": sweep.rms_command_V, "max_command_V": sweep.max_command_V,
             "reduction_db": sweep.reduction_db, "residual_rad": sweep.residual_rad,
-            "amplitude_rad": ex.AMPLITUDE_RAD}
+            "amplitude_rad": ex.AMPLITUDE_RAD, "model": store["model"]}
     files = [write_json(out / "figure5.json", data)]
     rows = [[float(m), float(w), sweep.rms_error_rad[i, j], sweep.rms_command_V[i, j], sweep.max_command_V[i, j],
              sweep.reduction_db[i, j], sweep.residual_rad[i, j]]
@@ -196,7 +196,7 @@ def _plot_sweep_step(number: int) -> Callable:
     def step(out: Path, store: dict) -> list[Path]:
         from .plots import experiments as pe
 
-        sweep = store["sweep"] if "sweep" in store else ex.figure5_sweep()
+        sweep = store["sweep"] if "sweep" in store else ex.figure5_sweep(settings=store.get("settings"))
         if number == 5:
             fig = _figure((8.4, 6.6))
             pe.figure5(sweep, fig=fig)
@@ -225,10 +225,10 @@ def _figure8_step(out: Path, store: dict) -> list[Path]:
 def _table2_step(out: Path, store: dict) -> list[Path]:
     from .plots import experiments as pe
 
-    t2 = ex.table2()
+    t2 = ex.table2(settings=store["settings"])
     data = {"m1": t2.m1, "residual_rad": t2.residual_rad, "paper_residual_rad": t2.paper_residual_rad,
             "residual_no_friction_rad": t2.residual_no_friction_rad, "rms_error_rad": t2.rms_error_rad,
-            "frequency_rad_s": t2.freq, "amplitude_rad": t2.amplitude}
+            "frequency_rad_s": t2.freq, "amplitude_rad": t2.amplitude, "model": store["model"]}
     files = [write_json(out / "table2.json", data)]
     files.append(write_csv(out / "table2.csv", ["m1", "residual_rad", "paper_residual_rad", "residual_no_friction_rad",
                                                 "ratio_to_pid", "paper_ratio_to_pid"],
@@ -244,8 +244,8 @@ def _residual_maps_step(out: Path, store: dict) -> list[Path]:
     from .plots import experiments as pe
 
     files = []
-    for name, rmap in (("table2_frequency", ex.table2_frequency_dependence()),
-                       ("table2_amplitude", ex.table2_amplitude_dependence())):
+    for name, rmap in (("table2_frequency", ex.table2_frequency_dependence(settings=store["settings"])),
+                       ("table2_amplitude", ex.table2_amplitude_dependence(settings=store["settings"]))):
         key = f"{rmap.parameter}_{rmap.unit.replace('/', '_')}"
         files.append(write_json(out / f"{name}.json", {key: rmap.values, "m1": rmap.m1, "residual_rad": rmap.residual_rad,
                                                        "residual_no_friction_rad": rmap.residual_no_friction_rad}))
@@ -261,7 +261,7 @@ def _residual_maps_step(out: Path, store: dict) -> list[Path]:
 
 
 def _sensitivity_step(out: Path, store: dict) -> list[Path]:
-    sens = ex.all_sensitivities()
+    sens = ex.all_sensitivities(settings=store["settings"])
     data = {}
     rows = []
     for name, s in sens.items():
@@ -308,7 +308,23 @@ STEP_FILES = {
 }
 
 
-def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[Path]:
+#: The models ``reproduce`` can write: the simulator's defaults (Table 1) or the calibrated servo.
+MODELS = ("table1", "calibrated")
+
+
+def model_settings(model: str):
+    """The settings of a model of :data:`MODELS`: None (the simulator's defaults) or
+    :func:`~npid_lib.experiments.calibration.calibrated_settings`; ValueError naming ``--model``."""
+    if model not in MODELS:
+        raise ValueError(f"--model: expected one of {', '.join(MODELS)}, got {_checks.short(model)}")
+    if model == "table1":
+        return None
+    from .experiments.calibration import calibrated_settings
+
+    return calibrated_settings()
+
+
+def reproduce(out, progress: bool = True, stream: TextIO | None = None, model: str = "table1") -> list[Path]:
     """Run every Section 6 experiment and write its figures and tables into ``out``.
 
     Parameters
@@ -319,6 +335,11 @@ def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[
         Show a progress bar on ``stream``.
     stream : text stream, optional
         Where the progress goes (default ``sys.stderr``).
+    model : {"table1", "calibrated"}
+        The servo model every experiment runs on: the simulator's defaults (Table 1, the
+        default) or the servo calibrated on PID evidence (notebook 14,
+        :func:`~npid_lib.experiments.calibration.calibrated_settings`). ``figure4.json``,
+        ``figure5.json`` and ``table2.json`` name it under ``model``.
 
     Returns
     -------
@@ -335,8 +356,9 @@ def reproduce(out, progress: bool = True, stream: TextIO | None = None) -> list[
         no temporary file is left.
     """
     progress = _checks.boolean("progress", progress)
+    settings = model_settings(model)
     path = check_out_dir(out)
-    store: dict = {}
+    store: dict = {"model": model, "settings": settings}
     files: list[Path] = []
     _written.clear()
     try:

@@ -10,7 +10,7 @@ This module is numbers only; it draws nothing.
 from __future__ import annotations
 
 from .calibration import (CALIBRATED_READINGS, FIT_CLAIMS, PID_CHECKS, Model, model_settings, prediction_rows)
-from .hypotheses import hypothesis_table, profile
+from .hypotheses import held_out, hypothesis_table, profile
 
 
 def calibrate() -> dict:
@@ -28,7 +28,8 @@ def calibrate() -> dict:
         ``fitted_parameters``, ``claims_met``, ``claims_total``, ``broken``),
         ``incompatibilities`` (``exclusive``, ``antagonisms``, ``never_met``,
         ``never_together``), ``calibrated_readings_are_winner`` and ``defaults_changed``
-        (False: the simulator keeps the Table 1 model, see notebook 14).
+        (False: the simulator keeps the Table 1 model, see notebook 14), ``hypotheses_tried``
+        (how many models the selection looked at) and ``held_out`` (the leave-one-group-out check).
     """
     table = hypothesis_table()
     win = table.winner
@@ -60,6 +61,8 @@ def calibrate() -> dict:
         incompatibilities=dict(exclusive=table.exclusive, antagonisms=table.antagonisms,
                                with_pid_evidence=table.pid_incompatible, never_met=table.never_met,
                                never_together=[list(p) for p in table.never_together]),
+        hypotheses_tried=table.tried,
+        held_out=held_out(table),
         calibrated_readings_are_winner=Model(CALIBRATED_READINGS).readings == win.model.readings,
         defaults_changed=False,
     )
@@ -89,6 +92,10 @@ def report_lines(report: dict) -> list[str]:
     for h in report["hypotheses"]:
         lines.append(f"  {h['name']:62s} {h['fitted_parameters']:6d} {h['claims_met']:3d}/{h['claims_total']:<2d}  "
                      f"{', '.join(h['broken']) or '-'}")
+    lines += ["", f"selection check ({report['hypotheses_tried']} hypotheses tried; each group of claims left out "
+              "in turn, the best row on the others):"]
+    for h in report["held_out"]:
+        lines.append(f"  {h['held_out']:11s} held out: selected {h['selected']}, meets {h['met']} of {h['total']}")
     inc = report["incompatibilities"]
     lines += ["", "readings that break a PID-only statement in every row: "
               + ("; ".join(f"{r} ({c})" for r, c in inc["with_pid_evidence"]) or "-"),

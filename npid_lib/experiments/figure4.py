@@ -47,7 +47,8 @@ class Figure4Runs:
 
 
 def figure4_runs(freq: float = FIGURE4_FREQ_RAD_S, amplitude: float = FIGURE4_AMPLITUDE_RAD,
-                 m1: float = FIGURE4_M1, noise: bool = True, seed: int = SEED) -> Figure4Runs:
+                 m1: float = FIGURE4_M1, noise: bool = True, seed: int = SEED,
+                 settings=None) -> Figure4Runs:
     """Figure 4: motion, error, control and k1(t) for PID and NPID tracking one sinusoid.
 
     Parameters
@@ -62,6 +63,9 @@ def figure4_runs(freq: float = FIGURE4_FREQ_RAD_S, amplitude: float = FIGURE4_AM
         Seeded Gaussian sensor noise of one ADC level (default on, see the module docstring).
     seed : int
         Noise seed.
+    settings : RunSettings, optional
+        The model every run starts from (default the simulator's, the Table 1 model; e.g.
+        :func:`~npid_lib.experiments.calibration.calibrated_settings`).
 
     Returns
     -------
@@ -69,6 +73,8 @@ def figure4_runs(freq: float = FIGURE4_FREQ_RAD_S, amplitude: float = FIGURE4_AM
     """
     kw = dict(freq=_checks.positive("freq", freq), amplitude=_checks.nonnegative("amplitude", amplitude),
               duration=DURATION_S, noise=bool(noise), seed=seed)
+    if settings is not None:
+        kw["settings"] = settings
     m1 = _checks.nonnegative("m1", m1)
     pid = simulate(m1=0.0, **kw)
     npid = simulate(m1=m1, **kw)

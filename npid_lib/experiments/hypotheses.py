@@ -53,6 +53,8 @@ class HypothesisTable:
         (kind, outcome): kind is ``"baseline"``, ``"alone"``, ``"alone, friction fitted"`` or
         ``"combination"``.
     winner : Outcome
+    outcomes : list of Outcome
+        Every distinct model fitted and simulated (listed or not): the selection looked at all.
     exclusive : dict
         Choice -> its readings: readings of one choice exclude each other by definition.
     antagonisms : list of dict
@@ -67,11 +69,17 @@ class HypothesisTable:
 
     rows: list
     winner: Outcome
+    outcomes: list
     exclusive: dict
     antagonisms: list
     pid_incompatible: list
     never_met: list
     never_together: list
+
+    @property
+    def tried(self) -> int:
+        """How many distinct models the selection looked at (its look-elsewhere count)."""
+        return len(self.outcomes)
 
     def summary(self) -> list[dict]:
         """One dict per row: name, kind, fitted_parameters, claims_met, claims_total, met, broken."""
@@ -108,7 +116,7 @@ def hypothesis_table() -> HypothesisTable:
     rows += [("combination", o) for o in combos[:N_BEST]]
     every = list(cache.values())
     winner = min(every, key=Outcome.score)
-    return HypothesisTable(rows=rows, winner=winner, exclusive={c: [r.name for r in rs] for c, rs in READINGS.items()},
+    return HypothesisTable(rows=rows, winner=winner, outcomes=every, exclusive={c: [r.name for r in rs] for c, rs in READINGS.items()},
                            antagonisms=_antagonisms(cache), pid_incompatible=_pid_incompatible(every),
                            never_met=_never_met(every),
                            never_together=_never_together(every))
@@ -153,6 +161,39 @@ def _never_together(outcomes: list) -> list[tuple]:
     keys = [k for k in (c.key for c in NPID_CLAIMS) if k not in _never_met(outcomes)]
     return [(a, b) for a, b in itertools.combinations(keys, 2)
             if not any(o.met(a) and o.met(b) for o in outcomes)]
+
+
+#: Groups of NPID claims for the leave-one-group-out check of the selection (:func:`held_out`).
+CLAIM_GROUPS = {
+    "table2": ("table2_m1_1", "table2_m1_2", "table2_m1_5"),
+    "figure5": ("figure5_max_reduction_db", "figure5_mid_band_db_m1_1", "figure5_mid_band_db_m1_2",
+                "figure5_mid_band_db_m1_5"),
+    "figures6_7": ("figure7_peak_ratio_m1_5", "figure6_m1_1_command_ratio"),
+}
+
+
+def held_out(table: HypothesisTable) -> list[dict]:
+    """Choosing a hypothesis by its claims is itself a fit: check it by leaving one group of claims out.
+
+    For each group of :data:`CLAIM_GROUPS`, pick the row meeting most of the *other* claims
+    (ties as :meth:`Outcome.score`: fewer fitted parameters, fewer readings changed, smaller
+    error) and count how many of the held-out group it meets. A selection that only works on
+    the claims it was chosen on fails here.
+
+    Returns
+    -------
+    list of dict
+        ``held_out`` (group), ``selected`` (model name), ``met``, ``total`` (held-out claims).
+    """
+    rows = []
+    for group, keys in CLAIM_GROUPS.items():
+        def key(o, keys=keys):
+            used = [k for k in o.tested if k not in keys]
+            miss = sum(abs(CLAIMS[k].error(o.values[k])) / (CLAIMS[k].tolerance or 0.25) for k in used)
+            return (-sum(o.met(k) for k in used), o.model.fitted_parameters, len(o.model.changed), miss)
+        best = min(table.outcomes, key=key)
+        rows.append(dict(held_out=group, selected=best.model.name, met=sum(best.met(k) for k in keys), total=len(keys)))
+    return rows
 
 
 @dataclass

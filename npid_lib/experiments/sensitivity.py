@@ -9,7 +9,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _checks
-from ..servo.controller import ControllerParams
 from ..servo.plant import ServoParams
 from ..servo.settings import RunSettings
 from .choices import FREQUENCIES_RAD_S, M1_VALUES, TABLE2_FREQ_RAD_S
@@ -67,8 +66,7 @@ class Sensitivity:
     max_command_V: np.ndarray
 
 
-def _sweep_kwargs(parameter: str, value: float) -> dict:
-    servo = ServoParams()
+def _sweep_kwargs(parameter: str, value: float, servo: ServoParams) -> dict:
     if parameter == "friction_scale":
         return dict(servo=servo.replace(coulomb_torque=servo.coulomb_torque * value))
     if parameter == "static_ratio":
@@ -87,14 +85,17 @@ def _sweep_kwargs(parameter: str, value: float) -> dict:
     raise ValueError(f"parameter: expected one of {sorted(SENSITIVITY_PARAMETERS)}, got {parameter!r}")
 
 
-def default_value(parameter: str) -> float:
-    """The simulator's value of one assumption of :data:`SENSITIVITY_PARAMETERS` (from the settings' own defaults)."""
-    servo = ServoParams()
+def default_value(parameter: str, settings: RunSettings | None = None) -> float:
+    """The value of one assumption of :data:`SENSITIVITY_PARAMETERS` in ``settings`` (default the simulator's
+    own defaults; ``friction_scale`` is relative to the settings' friction, so always 1)."""
+    s = RunSettings() if settings is None else settings
+    servo = s.servo
+    noise = servo.noise_pot / servo.adc_lsb if s.noise else 0.0
     return float({"friction_scale": 1.0, "static_ratio": servo.static_ratio, "adc_bits": servo.adc_bits,
-                  "ts": RunSettings().ts, "q1_filter_tau": ControllerParams().q1_filter_tau, "noise": 0.0}[parameter])
+                  "ts": s.ts, "q1_filter_tau": s.controller.q1_filter_tau, "noise": noise}[parameter])
 
 
-def sensitivity(parameter: str, values=None, m1=M1_VALUES) -> Sensitivity:
+def sensitivity(parameter: str, values=None, m1=M1_VALUES, settings: RunSettings | None = None) -> Sensitivity:
     """Sweep one unstated assumption and recompute the Figure 5-7 and Table 2 headline numbers.
 
     Parameters
@@ -108,6 +109,8 @@ def sensitivity(parameter: str, values=None, m1=M1_VALUES) -> Sensitivity:
         Values to sweep; default those of :data:`SENSITIVITY_PARAMETERS`.
     m1 : sequence of float
         m1 values, the first 0 [1].
+    settings : RunSettings, optional
+        The model the assumption is moved from (default the simulator's, the Table 1 model).
 
     Returns
     -------
@@ -120,19 +123,20 @@ def sensitivity(parameter: str, values=None, m1=M1_VALUES) -> Sensitivity:
     i_t2 = FREQUENCIES_RAD_S.index(TABLE2_FREQ_RAD_S)
     res, mid, mx, spread, peak, umax = [], [], [], [], [], []
     for v in vals:
-        s = figure5_sweep(m1=m1, **_sweep_kwargs(parameter, float(v)))
+        s = figure5_sweep(m1=m1, settings=settings,
+                          **_sweep_kwargs(parameter, float(v), (settings or RunSettings()).servo))
         res.append(s.residual_rad[:, i_t2])
         mid.append(s.middle_band_reduction_db())
         mx.append(float(s.reduction_db[-1].max()))
         spread.append(float(s.command_spread().max()))
         peak.append(float(s.max_command_V[-1, 0] / s.max_command_V[0, 0]))
         umax.append(float(s.max_command_V.max()))
-    return Sensitivity(parameter=parameter, unit=unit, values=vals, default=default_value(parameter),
+    return Sensitivity(parameter=parameter, unit=unit, values=vals, default=default_value(parameter, settings),
                        m1=m1_axis(m1), residual_rad=np.array(res), middle_band_reduction_db=np.array(mid),
                        max_reduction_db=np.array(mx), command_spread=np.array(spread),
                        low_freq_peak_ratio=np.array(peak), max_command_V=np.array(umax))
 
 
-def all_sensitivities() -> dict:
-    """:func:`sensitivity` for every key of :data:`SENSITIVITY_PARAMETERS`, by name."""
-    return {p: sensitivity(p) for p in SENSITIVITY_PARAMETERS}
+def all_sensitivities(settings: RunSettings | None = None) -> dict:
+    """:func:`sensitivity` for every key of :data:`SENSITIVITY_PARAMETERS`, by name (from ``settings``)."""
+    return {p: sensitivity(p, settings=settings) for p in SENSITIVITY_PARAMETERS}

@@ -118,17 +118,20 @@ class ResidualMap:
 
 
 def table2_frequency_dependence(m1=M1_VALUES, freq=FREQUENCIES_RAD_S,
-                                amplitude: float = TABLE2_AMPLITUDE_RAD) -> ResidualMap:
-    """Table 2's residual at every Figure 5 frequency (friction on and off), amplitude fixed."""
-    on = figure5_sweep(m1=m1, freq=freq, amplitude=amplitude, friction=True)
-    off = figure5_sweep(m1=m1, freq=freq, amplitude=amplitude, friction=False)
+                                amplitude: float = TABLE2_AMPLITUDE_RAD, settings=None) -> ResidualMap:
+    """Table 2's residual at every Figure 5 frequency (friction on and off), amplitude fixed.
+
+    ``settings``: the model the runs start from (default the simulator's, the Table 1 model).
+    """
+    on = figure5_sweep(m1=m1, freq=freq, amplitude=amplitude, friction=True, settings=settings)
+    off = figure5_sweep(m1=m1, freq=freq, amplitude=amplitude, friction=False, settings=settings)
     return ResidualMap("frequency", "rad/s", on.frequency_rad_s, on.m1, on.residual_rad, off.residual_rad)
 
 
 def table2_amplitude_dependence(m1=M1_VALUES, amplitudes=(0.05, 0.1, 0.2, 0.4),
-                                freq: float = TABLE2_FREQ_RAD_S) -> ResidualMap:
-    """Table 2's residual for several reference amplitudes [rad] at ``freq`` [rad/s]."""
+                                freq: float = TABLE2_FREQ_RAD_S, settings=None) -> ResidualMap:
+    """Table 2's residual for several reference amplitudes [rad] at ``freq`` [rad/s] (``settings`` as above)."""
     amps = np.atleast_1d(_checks.finite_array("amplitudes", amplitudes)).ravel()
-    rows = [table2(m1=m1, freq=freq, amplitude=float(a)) for a in amps]
+    rows = [table2(m1=m1, freq=freq, amplitude=float(a), settings=settings) for a in amps]
     return ResidualMap("amplitude", "rad", amps, rows[0].m1, np.stack([r.residual_rad for r in rows], axis=1),
                        np.stack([r.residual_no_friction_rad for r in rows], axis=1))

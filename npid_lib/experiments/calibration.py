@@ -224,7 +224,9 @@ def fit_friction(model: Model) -> Model:
 
     Brent's root find (``scipy.optimize.root_scalar``) on log(residual / 0.0154) over
     log(coulomb_scale) in :data:`FRICTION_BRACKET`, to 1e-4 in the log; models with another
-    friction reading are returned unchanged.
+    friction reading are returned unchanged. The PID residual is a stick-slip quantity: it
+    jumps by up to about 1 % under a 1e-4 change of friction (which reversals stick), so the
+    root lands within about 1 % of 0.0154 rad; the report prints the value reached.
 
     Raises
     ------

@@ -52,7 +52,8 @@ def calibrate() -> dict:
         pid_checks=[dict(claim=c.key, paper=c.paper, predicted=win.values[c.key], met=win.met(c.key),
                          source=c.source) for c in PID_CHECKS],
         predictions=preds,
-        band=dict(static_ratio=[p.model.static_ratio for p in band.points], points=len(band.points),
+        band=dict(points=[dict(moved=label, coulomb_scale_x_table1=p.model.coulomb_scale,
+                               table2_m1_0=p.values["table2_m1_0"]) for label, p in zip(band.labels, band.points)],
                   coulomb_scale_x_table1=list(band.coulomb_scale),
                   moved="stiction F_s/F_c 1-2, noise 0.5-2 ADC levels, Table 2 reference 1 or 2 rad/s; "
                         "friction refitted to Table 2's PID row at every point"),

@@ -204,6 +204,8 @@ class Profile:
     ----------
     points : list of Outcome
         The winner re-fitted at each profile point (stiction, noise level, Table 2 reference).
+    labels : list of str
+        What each point moved (``"static_ratio=1.5"``).
     low, high : dict
         Claim key -> smallest and largest value over the points.
     coulomb_scale : (float, float)
@@ -211,6 +213,7 @@ class Profile:
     """
 
     points: list
+    labels: list
     low: dict
     high: dict
     coulomb_scale: tuple
@@ -224,15 +227,18 @@ def profile(winner: Outcome) -> Profile:
     reference reading. Each is one reading moved at a time from the winner.
     """
     base = winner.model
-    models = [replace(base, static_ratio=v) for v in PROFILE_STATIC_RATIOS]
+    moved = [(f"static_ratio={v:g}", replace(base, static_ratio=v)) for v in PROFILE_STATIC_RATIOS]
     if base["noise"] != "none":
-        models += [replace(base, noise_lsb=v) for v in PROFILE_NOISE_LSB]
+        moved += [(f"noise_lsb={v:g}", replace(base, noise_lsb=v)) for v in PROFILE_NOISE_LSB]
     ref = dict(base.readings)
     for r in READINGS["table2_reference"]:
-        models.append(replace(base, readings=tuple({**ref, "table2_reference": r.name}.items())))
+        moved.append((f"table2_reference={r.name}",
+                      replace(base, readings=tuple({**ref, "table2_reference": r.name}.items()))))
+    labels = [label for label, _ in moved]
+    models = [m for _, m in moved]
     points = [outcome(replace(m, coulomb_scale=1.0)) for m in models]
     keys = list(CLAIMS)
     low = {k: min(p.values[k] for p in points) for k in keys}
     high = {k: max(p.values[k] for p in points) for k in keys}
     scales = [p.model.coulomb_scale for p in points]
-    return Profile(points=points, low=low, high=high, coulomb_scale=(min(scales), max(scales)))
+    return Profile(points=points, labels=labels, low=low, high=high, coulomb_scale=(min(scales), max(scales)))

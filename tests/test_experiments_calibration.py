@@ -1,0 +1,144 @@
+"""Issue 12's calibration: the fit uses PID evidence only, the predictions are the simulator's,
+the readings with 0 fitted parameters cannot move the PID, and the defaults stay the Table 1 model."""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from npid_lib.experiments import calibration as cal
+from npid_lib.experiments import hypotheses as hy
+from npid_lib.experiments.calibration_report import calibrate, report_lines
+from npid_lib.paper import published
+from npid_lib.servo.loop import simulate_batch
+from npid_lib.servo.settings import RunSettings
+
+
+@pytest.fixture(scope="module")
+def report():
+    return calibrate()
+
+
+def _pred(report, key):
+    return next(p for p in report["predictions"] if p["claim"] == key)
+
+
+def test_the_table1_model_is_the_simulators_defaults():
+    assert cal.model_settings(cal.Model()) == RunSettings()
+    assert cal.TABLE1_READINGS == {c: rs[0].name for c, rs in cal.READINGS.items()}
+
+
+def test_units_of_x_cannot_move_the_pid_so_they_are_not_fittable():
+    # x_scale only enters Eqn (35); with m1 = 0 every unit reading gives the same PID, bit for bit
+    values = {r.name: cal.evaluate(cal.Model((("units", r.name),)))["table2_m1_0"] for r in cal.READINGS["units"]}
+    assert len(set(values.values())) == 1
+    assert all(r.fitted_parameters == 0 for r in cal.READINGS["units"])
+
+
+def test_the_fit_hits_the_pid_row_and_nothing_else_was_fitted():
+    m = cal.calibrated_model()
+    assert m.fitted_parameters == 1
+    assert cal.pid_residual(m) == pytest.approx(published.TABLE2_RESIDUAL_RAD.value[0], rel=1.5e-2)  # stick-slip jumps
+    assert cal.FRICTION_BRACKET[0] < m.coulomb_scale < cal.FRICTION_BRACKET[1]
+    assert [c.key for c in cal.FIT_CLAIMS] == ["table2_m1_0"]  # the only fit target is PID-only
+    assert all("m1_0" not in c.key for c in cal.NPID_CLAIMS)
+
+
+def test_a_prediction_recomputed_through_simulate_batch_equals_calibrates(report):
+    s = cal.calibrated_settings()
+    b = simulate_batch(m1=(0.0, 5.0), freq=(cal.TABLE2_FREQ_RAD_S,), settings=s)
+    assert _pred(report, "table2_m1_5")["predicted"] == b.residual_rad[1, 0, 0]
+    ratio = b.max_command_V[1, 0, 0] / b.max_command_V[0, 0, 0]
+    assert _pred(report, "figure7_peak_ratio_m1_5")["predicted"] == ratio
+    g = simulate_batch(m1=(0.0, 5.0), freq=tuple(float(w) for w in range(1, 16)), settings=s)
+    red = 20 * np.log10(g.rms_error_rad[0, 0] / g.rms_error_rad[1, 0])
+    assert _pred(report, "figure5_max_reduction_db")["predicted"] == pytest.approx(red.max(), abs=1e-12)
+
+
+def test_calibrated_readings_are_the_winner_and_defaults_are_not_changed(report):
+    assert report["calibrated_readings_are_winner"] is True
+    assert report["model"] == cal.calibrated_model().name
+    assert report["defaults_changed"] is False
+    assert RunSettings().controller.x_scale == (1.0, 1.0, 1.0) and RunSettings().noise is False
+
+
+def test_report_keys_and_errors(report):
+    assert set(report["fitted"]) == {"coulomb_torque_Nm"}
+    assert report["fitted_parameters"] == len(report["fitted"]) <= 3
+    keys = [p["claim"] for p in report["predictions"]]
+    assert {"table2_m1_1", "table2_m1_2", "table2_m1_5", "figure5_max_reduction_db"} <= set(keys)
+    for p in report["predictions"]:
+        c = cal.CLAIMS[p["claim"]]
+        assert p["error_unit"] in ("relative", "dB")
+        want = p["predicted"] - p["paper"] if p["error_unit"] == "dB" else (p["predicted"] - p["paper"]) / p["paper"]
+        assert p["error"] == pytest.approx(want)
+        assert p["met"] == c.met(p["predicted"])
+        assert p["band_low"] <= p["predicted"] * (1 + 1e-9) and p["band_high"] >= p["predicted"] * (1 - 1e-9)
+    assert report["predictions"][0]["paper"] == published.TABLE2_RESIDUAL_RAD.value[1]
+    lines = report_lines(report)
+    assert lines[0].startswith("winner: ") and any("hypothesis table" in line for line in lines)
+
+
+def test_hypothesis_counts_knobs_against_claims(report):
+    rows = report["hypotheses"]
+    assert rows[0]["name"] == "table1" and rows[0]["fitted_parameters"] == 0
+    for r in rows:
+        # a fitted PID claim is met by construction: it is not counted as evidence
+        assert r["claims_total"] == len(cal.CLAIMS) - r["fitted_parameters"]
+        assert 0 <= r["claims_met"] <= r["claims_total"]
+        assert len(r["broken"]) == r["claims_total"] - r["claims_met"]
+    alone = {r["name"] for r in rows if r["kind"] == "alone"}
+    for c, rs in cal.READINGS.items():
+        for rd in rs[1:]:
+            assert f"{c}={rd.name}" in alone
+    best = max(r["claims_met"] for r in rows)
+    assert _winner_row(report)["claims_met"] == best
+
+
+def _winner_row(report):
+    return next(r for r in report["hypotheses"] if r["name"] == report["model"])
+
+
+def test_incompatibilities_and_held_out_check(report):
+    inc = report["incompatibilities"]
+    assert inc["exclusive"]["units"] == ["rad", "degrees", "sensor_volts", "adc_counts"]
+    assert set(inc["never_met"]) <= {c.key for c in cal.NPID_CLAIMS}
+    assert {h["held_out"] for h in report["held_out"]} == set(hy.CLAIM_GROUPS)
+    assert report["hypotheses_tried"] >= len(report["hypotheses"])
+
+
+def test_claim_semantics():
+    within = cal.Claim("x", 10.0, "relative", 0.25, "s")
+    assert within.met(12.5) and not within.met(12.6) and within.error(12.0) == pytest.approx(0.2)
+    db = cal.Claim("y", 15.0, "dB", 2.0, "s")
+    assert db.met(13.0) and not db.met(12.9) and db.error(14.0) == -1.0
+    below = cal.Claim("z", 1.0, "relative", 0.0, "s", sense="below")
+    assert below.met(0.99) and not below.met(1.0)
+
+
+def test_bad_readings_name_the_parameter():
+    with pytest.raises(ValueError, match="choice"):
+        cal.reading("colour", "red")
+    with pytest.raises(ValueError, match="units: expected one of"):
+        cal.Model((("units", "furlongs"),))
+    with pytest.raises(ValueError, match="readings: unknown choice"):
+        cal.Model((("colour", "red"),))
+
+
+def test_profile_refits_the_friction_at_every_point():
+    win = cal.outcome(cal.Model(cal.CALIBRATED_READINGS))
+    band = hy.profile(win)
+    for p in band.points:
+        assert p.values["table2_m1_0"] == pytest.approx(published.TABLE2_RESIDUAL_RAD.value[0], rel=1.5e-2)  # stick-slip jumps
+    assert {p.model.static_ratio for p in band.points} >= set(hy.PROFILE_STATIC_RATIOS)
+    assert band.coulomb_scale[0] <= win.model.coulomb_scale <= band.coulomb_scale[1]
+
+
+def test_calibrated_settings_take_flat_changes():
+    s = cal.calibrated_settings(m1=5.0, freq=2.0)
+    assert s.m1 == 5.0 and s.freq == 2.0 and s.noise is True
+    assert s.controller.x_scale == pytest.approx((1 / s.servo.tach_lsb, 1 / s.servo.pot_lsb, 1 / s.servo.pot_lsb))
+    assert s.servo.coulomb_torque == pytest.approx(0.015 * cal.calibrated_model().coulomb_scale)
+    assert math.isclose(replace(cal.calibrated_model(), coulomb_scale=1.0).coulomb_scale, 1.0)

@@ -30,11 +30,17 @@ def test_the_table1_model_is_the_simulators_defaults():
     assert cal.TABLE1_READINGS == {c: rs[0].name for c, rs in cal.READINGS.items()}
 
 
-def test_units_of_x_cannot_move_the_pid_so_they_are_not_fittable():
-    # x_scale only enters Eqn (35); with m1 = 0 every unit reading gives the same PID, bit for bit
-    values = {r.name: cal.evaluate(cal.Model((("units", r.name),)))["table2_m1_0"] for r in cal.READINGS["units"]}
-    assert len(set(values.values())) == 1
-    assert all(r.fitted_parameters == 0 for r in cal.READINGS["units"])
+def test_npid_only_choices_cannot_move_the_pid_so_they_are_not_fittable():
+    # x_scale and the q1 filter only enter Eqn (35); with m1 = 0 every reading gives the same PID, bit for bit
+    for choice in cal.NPID_ONLY_CHOICES:
+        pid = set()
+        for r in cal.READINGS[choice]:
+            b = simulate_batch(m1=(0.0,), settings=cal.model_settings(cal.Model(((choice, r.name),))))
+            pid.add((b.residual_rad.tobytes(), b.rms_error_rad.tobytes(), b.max_command_V.tobytes()))
+            assert r.fitted_parameters == 0
+        assert len(pid) == 1, choice
+    m = cal.Model((("units", "adc_counts"), ("q1_filter", "none"), ("friction", "fitted")))
+    assert cal.pid_view(m) == cal.Model((("friction", "fitted"),))
 
 
 def test_the_fit_hits_the_pid_row_and_nothing_else_was_fitted():

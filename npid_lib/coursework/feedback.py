@@ -36,7 +36,7 @@ import numpy as np
 #: Kinds of answer an exercise may want.
 KINDS = ("number", "expression", "choice")
 #: Notebook numbers whose exercises live in ``npid_lib.coursework.nbNN``.
-NOTEBOOKS = tuple(f"{i:02d}" for i in range(1, 14))
+NOTEBOOKS = tuple(f"{i:02d}" for i in range(1, 15))
 
 
 class ExerciseError(ValueError):

@@ -218,7 +218,19 @@ def pid_residual(model: Model) -> float:
     return float(b.residual_rad[0, 0, 0])
 
 
-@functools.lru_cache(maxsize=256)
+#: Choices that enter only Eqn (35): with m1 = 0 they cannot change a PID run by a single bit
+#: (x~'s units scale q1 only; the q1 filter filters q1 only; k1 = 0 either way).
+NPID_ONLY_CHOICES = ("units", "q1_filter")
+
+
+def pid_view(model: Model) -> Model:
+    """``model`` with its NPID-only choices (:data:`NPID_ONLY_CHOICES`) at their Table 1 readings:
+    the same PID runs, so the same PID-fitted friction."""
+    r = dict(model.readings)
+    r.update({c: TABLE1_READINGS[c] for c in NPID_ONLY_CHOICES})
+    return replace(model, readings=tuple(r.items()))
+
+
 def fit_friction(model: Model) -> Model:
     """``model`` with its Coulomb level fitted to Table 2's PID residual (friction reading ``"fitted"``).
 
@@ -226,7 +238,8 @@ def fit_friction(model: Model) -> Model:
     log(coulomb_scale) in :data:`FRICTION_BRACKET`, to 1e-4 in the log; models with another
     friction reading are returned unchanged. The PID residual is a stick-slip quantity: it
     jumps by up to about 1 % under a 1e-4 change of friction (which reversals stick), so the
-    root lands within about 1 % of 0.0154 rad; the report prints the value reached.
+    root lands within about 1 % of 0.0154 rad; the report prints the value reached. The root is
+    found once per :func:`pid_view` (models differing only in NPID-only choices share it).
 
     Raises
     ------
@@ -235,6 +248,11 @@ def fit_friction(model: Model) -> Model:
     """
     if model["friction"] != "fitted":
         return model
+    return replace(model, coulomb_scale=_pid_root(replace(pid_view(model), coulomb_scale=1.0)))
+
+
+@functools.lru_cache(maxsize=256)
+def _pid_root(model: Model) -> float:
     target = FIT_CLAIMS[0].paper
 
     def f(log_scale):
@@ -245,7 +263,7 @@ def fit_friction(model: Model) -> Model:
         raise ValueError(f"{model.name}: no Coulomb level within {FRICTION_BRACKET} x Table 1 gives the PID residual "
                          f"{target} rad of Table 2")
     sol = root_scalar(f, bracket=(lo, hi), method="brentq", xtol=1e-4)
-    return replace(model, coulomb_scale=float(math.exp(sol.root)))
+    return float(math.exp(sol.root))
 
 
 @dataclass
@@ -285,8 +303,13 @@ class Outcome:
         return (-self.claims_met, self.model.fitted_parameters, len(self.model.changed), miss)
 
 
+@functools.lru_cache(maxsize=512)
 def outcome(model: Model) -> Outcome:
-    """Fit ``model`` on PID evidence (if its friction is ``"fitted"``), then evaluate every claim."""
+    """Fit ``model`` on PID evidence (if its friction is ``"fitted"``), then evaluate every claim.
+
+    Cached per process (a model is frozen and its runs deterministic): the hypothesis table, the
+    profile and the exercises share one simulation per model. Do not modify the result.
+    """
     fitted = fit_friction(model)
     return Outcome(fitted, evaluate(fitted))
 

@@ -148,3 +148,20 @@ def test_calibrated_settings_take_flat_changes():
     assert s.controller.x_scale == pytest.approx((1 / s.servo.tach_lsb, 1 / s.servo.pot_lsb, 1 / s.servo.pot_lsb))
     assert s.servo.coulomb_torque == pytest.approx(0.015 * cal.calibrated_model().coulomb_scale)
     assert math.isclose(replace(cal.calibrated_model(), coulomb_scale=1.0).coulomb_scale, 1.0)
+
+
+def test_measured_error_reading_is_the_residual_of_what_the_potentiometer_saw():
+    from npid_lib.servo.loop import simulate
+    from npid_lib.servo.metrics import residual, steady_state_metrics
+
+    m = cal.Model((("noise", "one_lsb"), ("table2_signal", "measured_error")))
+    got = cal.table2_residuals(m, m1=(0.0, 5.0))
+    s = cal.model_settings(m)
+    for m1, value in zip((0.0, 5.0), got):
+        run = simulate(settings=s, m1=m1, freq=cal.TABLE2_FREQ_RAD_S)
+        i0 = s.replace(freq=cal.TABLE2_FREQ_RAD_S).window_start()
+        assert value == residual(run.t[i0:], run.e_meas[i0:], cal.TABLE2_FREQ_RAD_S)
+        assert value != steady_state_metrics(run)["residual_rad"]  # the true error's differs
+    true = cal.table2_residuals(cal.Model((("noise", "one_lsb"),)), m1=(0.0, 5.0))
+    b = simulate_batch(m1=(0.0, 5.0), freq=(cal.TABLE2_FREQ_RAD_S,), settings=s)
+    assert true == [float(v) for v in b.residual_rad[:, 0, 0]]

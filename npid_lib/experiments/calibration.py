@@ -36,7 +36,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import root_scalar
 
-from ..servo.loop import simulate_batch
+from ..servo.loop import simulate, simulate_batch
+from ..servo.metrics import residual
 from ..servo.plant import ServoParams
 from ..servo.settings import RunSettings
 from .calibration_claims import CLAIMS, FIT_CLAIMS, NPID_CLAIMS, PID_CHECKS, Claim  # noqa: F401 (re-exported)
@@ -96,6 +97,12 @@ READINGS = {
         _r("table2_reference", "1rad_s", "Figure 5's amplitude at its lowest frequency (friction dominates)",
            table2_freq=TABLE2_FREQ_RAD_S),
         _r("table2_reference", "2rad_s", "Figure 5's amplitude at 2 rad/s", table2_freq=2.0),
+    ),
+    "table2_signal": (
+        _r("table2_signal", "true_error", "the residual of the true motion error (the simulator's metric)",
+           table2_signal="true_error"),
+        _r("table2_signal", "measured_error", "the residual of the error the potentiometer measured (noise and "
+           "quantization included): the only motion signal the experiment had", table2_signal="measured_error"),
     ),
 }
 CHOICES = tuple(READINGS)
@@ -177,6 +184,7 @@ def model_settings(model: Model) -> RunSettings:
     for c, n in model.readings:
         flat.update(reading(c, n).settings)
     flat.pop("table2_freq")
+    flat.pop("table2_signal")
     servo_kw = {k: flat.pop(k) for k in ("velocity_source", "friction_conversion") if k in flat}
     scale = model.coulomb_scale if model["friction"] == "fitted" else 1.0
     lsb = _SERVO.adc_lsb * model.noise_lsb
@@ -193,7 +201,8 @@ def evaluate(model: Model) -> dict:
     """Every claim of :data:`CLAIMS` under ``model``: claim key -> simulated value.
 
     One :func:`~npid_lib.servo.loop.simulate_batch` grid, m1 = 0, 1, 2, 5 x 1..15 rad/s, of
-    :func:`model_settings`; Table 2 is its column at ``model.table2_freq``.
+    :func:`model_settings`; Table 2 is its column at ``model.table2_freq`` (with the
+    ``table2_signal`` reading ``"measured_error"``, :func:`table2_residuals` of the measured error).
     """
     b = _grid(model_settings(model))
     e, rc, pk, res = (getattr(b, k)[:, 0, :] for k in ("rms_error_rad", "rms_command_V", "max_command_V",
@@ -204,7 +213,10 @@ def evaluate(model: Model) -> dict:
     j2 = int(np.flatnonzero(np.isclose(w, model.table2_freq))[0])
     i = {m: int(np.flatnonzero(b.m1 == m)[0]) for m in M1_VALUES}
     low = w <= 2.0 + 1e-9
-    out = {f"table2_m1_{m:g}": float(res[i[m], j2]) for m in M1_VALUES}
+    if model["table2_signal"] == "measured_error":
+        out = dict(zip((f"table2_m1_{m:g}" for m in M1_VALUES), table2_residuals(model)))
+    else:
+        out = {f"table2_m1_{m:g}": float(res[i[m], j2]) for m in M1_VALUES}
     out.update(pid_peak_command_V=float(pk[0].max()), figure5_max_reduction_db=float(red[i[5.0]].max()),
                figure7_peak_ratio_m1_5=float(pk[i[5.0], 0] / pk[0, 0]),
                figure6_m1_1_command_ratio=float(np.max(rc[i[1.0], low] / rc[0, low])))
@@ -212,10 +224,28 @@ def evaluate(model: Model) -> dict:
     return out
 
 
+def table2_residuals(model: Model, m1=M1_VALUES) -> list[float]:
+    """Table 2's residuals for each m1 under ``model`` [rad], of the signal its ``table2_signal`` reads.
+
+    ``"true_error"``: the :func:`~npid_lib.servo.loop.simulate_batch` residual (true error);
+    ``"measured_error"``: :func:`~npid_lib.servo.metrics.residual` of the measured error
+    y_d - y_measured of one :func:`~npid_lib.servo.loop.simulate` run each, over the same window.
+    """
+    s = model_settings(model)
+    w = model.table2_freq
+    if model["table2_signal"] == "true_error":
+        return [float(v) for v in simulate_batch(m1=m1, freq=(w,), settings=s).residual_rad[:, 0, 0]]
+    out = []
+    for m in m1:
+        r = simulate(settings=s, m1=float(m), freq=w)
+        i0 = r.settings.window_start()
+        out.append(float(residual(r.t[i0:], r.e_meas[i0:], w)))
+    return out
+
+
 def pid_residual(model: Model) -> float:
     """Table 2's PID (m1 = 0) residual under ``model`` [rad]: the fit's target quantity."""
-    b = simulate_batch(m1=(0.0,), freq=(model.table2_freq,), settings=model_settings(model))
-    return float(b.residual_rad[0, 0, 0])
+    return table2_residuals(model, m1=(0.0,))[0]
 
 
 #: Choices that enter only Eqn (35): with m1 = 0 they cannot change a PID run by a single bit

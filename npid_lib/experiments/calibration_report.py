@@ -53,10 +53,13 @@ def calibrate() -> dict:
                          source=c.source) for c in PID_CHECKS],
         predictions=preds,
         band=dict(points=[dict(moved=label, coulomb_scale_x_table1=p.model.coulomb_scale,
-                               table2_m1_0=p.values["table2_m1_0"]) for label, p in zip(band.labels, band.points)],
+                               table2_m1_0=p.values["table2_m1_0"], claims_met=p.claims_met,
+                               claims_total=p.claims_total, broken=[k for k in p.tested if not p.met(k)])
+                          for label, p in zip(band.labels, band.points)],
                   coulomb_scale_x_table1=list(band.coulomb_scale),
-                  moved="stiction F_s/F_c 1-2, noise 0.5-2 ADC levels, Table 2 reference 1 or 2 rad/s; "
-                        "friction refitted to Table 2's PID row at every point"),
+                  moved="stiction F_s/F_c 1-2; noise 0.5-2 ADC levels x Table 2 reference 1 or 2 rad/s x "
+                        "Table 2 signal true or measured error; friction refitted to Table 2's PID row at "
+                        "every point"),
         hypotheses=[{k: r[k] for k in ("name", "kind", "fitted_parameters", "claims_met", "claims_total", "broken")}
                     for r in table.summary()],
         incompatibilities=dict(exclusive=table.exclusive, antagonisms=table.antagonisms,
@@ -89,9 +92,13 @@ def report_lines(report: dict) -> list[str]:
     for p in report["predictions"]:
         lines.append(f"  {p['claim']:30s} {p['paper']:8.4g} {p['predicted']:10.4g} {_fmt(p['error'], p['error_unit']):>8s}"
                      f"  {p['band_low']:10.4g} - {p['band_high']:<9.4g}  {'met' if p['met'] else 'broken'}")
-    lines += ["", "hypothesis table:", f"  {'hypothesis':62s} {'fitted':>6s} {'met':>6s}  broken"]
+    lines += ["", "the profile (what the PID evidence leaves free; friction refitted at each point):"]
+    for p in report["band"]["points"]:
+        lines.append(f"  {p['moved']:72s} friction {p['coulomb_scale_x_table1']:.3f} x  "
+                     f"{p['claims_met']}/{p['claims_total']}  broken: {', '.join(p['broken']) or '-'}")
+    lines += ["", "hypothesis table:", f"  {'hypothesis':76s} {'fitted':>6s} {'met':>6s}  broken"]
     for h in report["hypotheses"]:
-        lines.append(f"  {h['name']:62s} {h['fitted_parameters']:6d} {h['claims_met']:3d}/{h['claims_total']:<2d}  "
+        lines.append(f"  {h['name']:76s} {h['fitted_parameters']:6d} {h['claims_met']:3d}/{h['claims_total']:<2d}  "
                      f"{', '.join(h['broken']) or '-'}")
     lines += ["", f"selection check ({report['hypotheses_tried']} hypotheses tried; each group of claims left out "
               "in turn, the best row on the others):"]

@@ -9,8 +9,9 @@ Rows, in order
     * ``table1``: the simulator's defaults (no reading changed, nothing fitted);
     * each reading alone, friction at Table 1 (0 fitted; ``friction=fitted`` is 1);
     * each reading with the friction fitted to Table 2's PID row (1 fitted);
-    * every combination of the units, velocity, noise and q1-filter readings with the friction
-      fitted (the Table 2 reference at its prior), of which the best are listed.
+    * every combination of the units, velocity, noise and Table 2 signal readings with the
+      friction fitted (the Table 2 reference and the q1 filter at their priors), of which the best
+      are listed.
 
 The winner is the row meeting most claims with fewest fitted parameters (ties: the smallest
 sum of error over tolerance). Its uncertainty is :func:`profile`: what the PID evidence leaves
@@ -30,13 +31,17 @@ import numpy as np
 from .calibration import (CHOICES, CLAIMS, NPID_CLAIMS, PID_CHECKS, READINGS, STATIC_RATIO_BOUNDS, TABLE1_READINGS, Model,
                           Outcome, outcome)
 
-#: Choices combined exhaustively (with the friction fitted) for the best combinations.
-COMBINED_CHOICES = ("units", "velocity", "noise", "q1_filter")
+#: Choices combined exhaustively (with the friction fitted) for the best combinations. The q1
+#: filter is left out: alone and with the friction fitted it meets the same claims as the 10 ms
+#: filter (see the table), and leaving it out halves the search.
+COMBINED_CHOICES = ("units", "velocity", "noise", "table2_signal")
 #: Rows of the best combinations listed in the table.
 N_BEST = 5
 #: The profile's points: stiction ratios [1], noise levels [ADC levels] (only if the noise reading is on).
 PROFILE_STATIC_RATIOS = tuple(float(v) for v in np.linspace(*STATIC_RATIO_BOUNDS, 5))
 PROFILE_NOISE_LSB = (0.5, 1.0, 2.0)
+#: Readings the profile combines with the noise levels (what Table 2 was measured on).
+PROFILE_READINGS = ("table2_reference", "table2_signal")
 
 
 def _model(**readings) -> Model:
@@ -223,17 +228,20 @@ def profile(winner: Outcome) -> Profile:
     """Move what the PID evidence does not pin, refit the friction at each point, and collect the band.
 
     The points: stiction ratio F_s / F_c over :data:`PROFILE_STATIC_RATIOS` (physical bound
-    1-2); with the noise reading on, its level over :data:`PROFILE_NOISE_LSB`; each Table 2
-    reference reading. Each is one reading moved at a time from the winner.
+    1-2), the rest at the winner's; and every combination of the noise level (over
+    :data:`PROFILE_NOISE_LSB` when the winner's noise reading is on), the Table 2 reference and
+    the Table 2 signal readings (:data:`PROFILE_READINGS`), which the PID row cannot tell apart
+    once the friction is refitted.
     """
     base = winner.model
     moved = [(f"static_ratio={v:g}", replace(base, static_ratio=v)) for v in PROFILE_STATIC_RATIOS]
-    if base["noise"] != "none":
-        moved += [(f"noise_lsb={v:g}", replace(base, noise_lsb=v)) for v in PROFILE_NOISE_LSB]
-    ref = dict(base.readings)
-    for r in READINGS["table2_reference"]:
-        moved.append((f"table2_reference={r.name}",
-                      replace(base, readings=tuple({**ref, "table2_reference": r.name}.items()))))
+    levels = PROFILE_NOISE_LSB if base["noise"] != "none" else (base.noise_lsb,)
+    for lsb in levels:
+        for names in itertools.product(*(tuple(r.name for r in READINGS[c]) for c in PROFILE_READINGS)):
+            readings = {**dict(base.readings), **dict(zip(PROFILE_READINGS, names))}
+            label = ", ".join([f"noise_lsb={lsb:g}"] * (base["noise"] != "none")
+                              + [f"{c}={n}" for c, n in zip(PROFILE_READINGS, names)])
+            moved.append((label, replace(base, noise_lsb=lsb, readings=tuple(readings.items()))))
     labels = [label for label, _ in moved]
     models = [m for _, m in moved]
     points = [outcome(replace(m, coulomb_scale=1.0)) for m in models]

@@ -61,5 +61,6 @@ def test_reproduce_refuses_an_unknown_model(tmp_path):
     p = subprocess.run([sys.executable, "-m", "npid_lib", "reproduce", "--out", str(tmp_path / "o"), "--model", "x"],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and p.stdout == ""
-    assert p.stderr.strip().splitlines() == ["npid reproduce: error: --model: expected one of table1, calibrated, got 'x'"]
+    want = "npid reproduce: error: --model: expected one of table1, calibrated, got 'x'"
+    assert p.stderr.strip().splitlines() == [want]
     assert not (tmp_path / "o").exists()

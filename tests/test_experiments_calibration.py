@@ -137,7 +137,8 @@ def test_profile_refits_the_friction_at_every_point():
     win = cal.outcome(cal.Model(cal.CALIBRATED_READINGS))
     band = hy.profile(win)
     for p in band.points:
-        assert p.values["table2_m1_0"] == pytest.approx(published.TABLE2_RESIDUAL_RAD.value[0], rel=1.5e-2)  # stick-slip jumps
+        # the residual jumps with stick-slip events, so the root is good to about 1 %
+        assert p.values["table2_m1_0"] == pytest.approx(published.TABLE2_RESIDUAL_RAD.value[0], rel=1.5e-2)
     assert {p.model.static_ratio for p in band.points} >= set(hy.PROFILE_STATIC_RATIOS)
     assert band.coulomb_scale[0] <= win.model.coulomb_scale <= band.coulomb_scale[1]
 

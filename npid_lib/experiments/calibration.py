@@ -22,7 +22,8 @@ The protocol
 Each :class:`Model` (one reading per choice, plus the continuous settings the profile moves)
 turns into :class:`~npid_lib.servo.settings.RunSettings` through :func:`model_settings`, and every
 prediction is one :func:`~npid_lib.servo.loop.simulate_batch` grid (m1 = 0, 1, 2, 5 x 1..15
-rad/s; Table 2 is the column at its reference frequency). The hypothesis table, the winner and
+rad/s; Table 2 is the column at its reference frequency, or, when Table 2 is read from the
+measured error, :func:`~npid_lib.servo.loop.simulate` runs at that frequency). The hypothesis table, the winner and
 its band live in :mod:`npid_lib.experiments.hypotheses`.
 
 This module is numbers only; it draws nothing.
@@ -71,7 +72,8 @@ READINGS = {
         _r("units", "sensor_volts", "x~ in the sensors' volts: velocity / 7.48, position / 0.6044 (Table 1)",
            x_scale=(1.0 / _SERVO.tach_gain, 1.0 / _SERVO.pot_gain, 1.0 / _SERVO.pot_gain)),
         _r("units", "adc_counts", "x~ in ADC counts of each sensor (12 bits over +-10 V): velocity / 36.5 mrad/s, "
-           "position and int e / 2.95 mrad", x_scale=(1.0 / _SERVO.tach_lsb, 1.0 / _SERVO.pot_lsb, 1.0 / _SERVO.pot_lsb)),
+           "position and int e / 2.95 mrad",
+           x_scale=(1.0 / _SERVO.tach_lsb, 1.0 / _SERVO.pot_lsb, 1.0 / _SERVO.pot_lsb)),
     ),
     "velocity": (
         _r("velocity", "tachometer", "Table 1 lists an integral tachometer", velocity_source="tachometer"),

@@ -54,7 +54,8 @@ NPID_CLAIMS = (
     Claim("figure5_max_reduction_db", published.FIGURE5_MAX_REDUCTION_DB.value, "dB", 2.0,
           published.FIGURE5_MAX_REDUCTION_DB.source),
     *(Claim(f"figure5_mid_band_db_m1_{m:g}", 20.0 * math.log10(1.0 + m), "dB", 2.0,
-            published.FIGURE5_MIDDLE_BAND_PROPORTIONAL.source + " (read as 20 log10(1 + m1))") for m in (1.0, 2.0, 5.0)),
+            published.FIGURE5_MIDDLE_BAND_PROPORTIONAL.source + " (read as 20 log10(1 + m1))")
+      for m in (1.0, 2.0, 5.0)),
     Claim("figure7_peak_ratio_m1_5", published.FIGURE7_M1_5_PEAK_RATIO_LOW_FREQ.value, "relative", 0.25,
           published.FIGURE7_M1_5_PEAK_RATIO_LOW_FREQ.source + " (at 1 rad/s)"),
     Claim("figure6_m1_1_command_ratio", 1.0, "relative", 0.0,

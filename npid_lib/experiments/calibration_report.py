@@ -88,9 +88,11 @@ def report_lines(report: dict) -> list[str]:
         lines.append(f"  PID check {t['claim']}: below {t['paper']:.4g}, model {t['predicted']:.4g} "
                      f"({'met' if t['met'] else 'broken'})")
     lines += ["", "out-of-sample predictions (NPID, nothing adjusted):",
-              f"  {'claim':30s} {'paper':>8s} {'predicted':>10s} {'error':>8s}  {'band over the profile':>22s}  verdict"]
+              f"  {'claim':30s} {'paper':>8s} {'predicted':>10s} {'error':>8s}  "
+              f"{'band over the profile':>22s}  verdict"]
     for p in report["predictions"]:
-        lines.append(f"  {p['claim']:30s} {p['paper']:8.4g} {p['predicted']:10.4g} {_fmt(p['error'], p['error_unit']):>8s}"
+        err = _fmt(p["error"], p["error_unit"])
+        lines.append(f"  {p['claim']:30s} {p['paper']:8.4g} {p['predicted']:10.4g} {err:>8s}"
                      f"  {p['band_low']:10.4g} - {p['band_high']:<9.4g}  {'met' if p['met'] else 'broken'}")
     lines += ["", "the profile (what the PID evidence leaves free; friction refitted at each point):"]
     for p in report["band"]["points"]:

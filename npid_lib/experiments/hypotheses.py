@@ -28,8 +28,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .calibration import (CHOICES, CLAIMS, NPID_CLAIMS, PID_CHECKS, READINGS, STATIC_RATIO_BOUNDS, TABLE1_READINGS, Model,
-                          Outcome, outcome)
+from .calibration import (CHOICES, CLAIMS, NPID_CLAIMS, PID_CHECKS, READINGS, STATIC_RATIO_BOUNDS,
+                          TABLE1_READINGS, Model, Outcome, outcome)
 
 #: Choices combined exhaustively (with the friction fitted) for the best combinations. The q1
 #: filter is left out: alone and with the friction fitted it meets the same claims as the 10 ms
@@ -96,7 +96,8 @@ class HypothesisTable:
 
 
 def hypothesis_table() -> HypothesisTable:
-    """Build the table (about 50 fitted-and-simulated models; some 20-30 s on 2 cores)."""
+    """Build the table (44 fitted-and-simulated models, about 5-20 s on 2 cores; each model's outcome is
+    cached per process by :func:`~npid_lib.experiments.calibration.outcome`)."""
     cache: dict = {}
 
     def run(model: Model) -> Outcome:
@@ -121,7 +122,8 @@ def hypothesis_table() -> HypothesisTable:
     rows += [("combination", o) for o in combos[:N_BEST]]
     every = list(cache.values())
     winner = min(every, key=Outcome.score)
-    return HypothesisTable(rows=rows, winner=winner, outcomes=every, exclusive={c: [r.name for r in rs] for c, rs in READINGS.items()},
+    exclusive = {c: [r.name for r in rs] for c, rs in READINGS.items()}
+    return HypothesisTable(rows=rows, winner=winner, outcomes=every, exclusive=exclusive,
                            antagonisms=_antagonisms(cache), pid_incompatible=_pid_incompatible(every),
                            never_met=_never_met(every),
                            never_together=_never_together(every))

@@ -54,7 +54,8 @@ def prediction_errors(rows_by_model: dict, ax=None) -> list:
             if all("band_low" in r for r in rows):
                 lo = np.array([_err(r, r["band_low"]) for r in rows]) / tol
                 hi = np.array([_err(r, r["band_high"]) for r in rows]) / tol
-                xerr = np.vstack([np.clip(err - np.minimum(lo, hi), 0, None), np.clip(np.maximum(lo, hi) - err, 0, None)])
+                xerr = np.vstack([np.clip(err - np.minimum(lo, hi), 0, None),
+                                  np.clip(np.maximum(lo, hi) - err, 0, None)])
             drawn.append(ax.barh(y + (i - (len(rows_by_model) - 1) / 2) * h, err, h, xerr=xerr,
                                  color=colors[i % len(colors)], label=name, capsize=2))
         rows0 = next(iter(rows_by_model.values()))

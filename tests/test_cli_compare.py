@@ -64,7 +64,9 @@ def test_text_output_has_the_three_tables():
 
 
 @pytest.mark.parametrize("args, text", [(("--controller", "pid"), "--controller"), (("--bogus",), "--bogus"),
-                                        (("--json", "3"), "unrecognized")])
+                                        (("--json", "3"), "unrecognized"),
+                                        (("--controller", "linear_pid", "--controller", "linear_pid"),
+                                         "--controller")])
 def test_bad_flags_one_line_exit_2(args, text):
     p = _run(*args)
     assert p.returncode == 2

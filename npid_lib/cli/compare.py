@@ -5,8 +5,10 @@ phase rule of Eqn 3; Shahruz-Schwartz, Eqn 2, tuned on a step; the switched law 
 the paper's smoothed law of Eqn 35) through the Figure 5 sweep (0.2 rad, 1-15 rad/s), a
 0.2 rad step and the Table 2 residual, with its chatter at the Figure 4 setting; then
 Kusik's chatter remedies, each alone and the best combination, against the Figure 4
-setting and the paper's 75 %; then the linear analysis of high gain (poles, margins at the
-plant input, noise-to-command gain). About 5 s once the simulator is compiled.
+setting and the paper's 75 %; then linear high gain at Eqn (35)'s Figure 4 error (m1 by a
+root find) beside Eqn (35); then the linear analysis of high gain (poles, margins at the
+plant input, noise-to-command gain; zeros, the slow pole and a 1 V load disturbance). Each
+--controller name at most once. About 5 s once the simulator is compiled.
 """
 from __future__ import annotations
 
@@ -40,7 +42,13 @@ def linear_rows(analyses) -> list[dict]:
                      "margins_continuous": a.margins_continuous, "margins_sampled": a.margins_sampled,
                      "margins_sampled_delay1": a.margins_sampled_delay1,
                      "step_overshoot_linear": a.step_overshoot_sampled,
-                     "noise_rms_command_V": a.noise_rms_command_V})
+                     "noise_rms_command_V": a.noise_rms_command_V,
+                     "controller_zeros": _pairs(a.controller_zeros), "reference_zero": a.reference_zero,
+                     "slow_pole": a.slow_pole, "slow_mode_step_residue": a.slow_mode_step_residue,
+                     "pair_damping": a.pair_damping if np.isfinite(a.pair_damping) else None,
+                     "disturbance_times_s": a.disturbance_times_s.tolist(),
+                     "disturbance_y_rad": a.disturbance_y_rad.tolist(),
+                     "disturbance_peak_rad": a.disturbance_peak_rad})
     return rows
 
 
@@ -50,8 +58,9 @@ def _finite(d: dict) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..experiments.controllers import CONTROLLER_NAMES, compare_controllers
-    from ..experiments.controllers_text import comparison_lines, linear_lines, remedy_lines
+    from ..experiments.controllers import CONTROLLER_NAMES, compare_controllers, matched_error_gain
+    from ..experiments.controllers_text import (comparison_lines, linear_lines, matched_lines, remedy_lines,
+                                                zero_lines)
     from ..servo.plant import ServoParams
     from ..theory.linear_high_gain import linear_high_gain
 
@@ -59,6 +68,9 @@ def run(args: argparse.Namespace) -> int:
     bad = [n for n in names if n not in CONTROLLER_NAMES]
     if bad:
         raise ValueError(f"--controller: expected names from {', '.join(CONTROLLER_NAMES)}, got {bad[0]!r}")
+    twice = [n for i, n in enumerate(names) if n in names[:i]]
+    if twice:
+        raise ValueError(f"--controller: each name at most once, got {twice[0]!r} twice")
     comparison = compare_controllers(names)
     controllers = [r.as_dict() for r in comparison.results]
     study = None
@@ -70,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
         out["chatter_remedies"] = [r.as_dict() for r in study.table()]
         out["best_chatter_remedy"] = study.best.as_dict()
         out["paper_chatter_reduction"] = study.paper_reduction
+    matched = matched_error_gain()
+    out["matched_error"] = matched.as_dict()
     servo = ServoParams()
     analyses = linear_high_gain(servo.pot_lsb, servo.tach_lsb)
     linear = linear_rows(analyses)
@@ -82,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(strict_json(out))
     else:
-        blocks = [comparison_lines(comparison)] + ([remedy_lines(study)] if study else []) + [linear_lines(analyses)]
+        blocks = ([comparison_lines(comparison)] + ([remedy_lines(study)] if study else [])
+                  + [matched_lines(matched), linear_lines(analyses), zero_lines(analyses)])
         print("\n\n".join("\n".join(b) for b in blocks))
     return 0

@@ -24,7 +24,9 @@ The baseline is the Figure 4 run of :mod:`npid_lib.experiments.figure4` (Eqn 35,
 chatter index (:func:`~npid_lib.servo.metrics.chatter_index`, the RMS sample-to-sample change
 of the command over the steady-state window); a run sampled faster than 1 ms is first
 averaged over each 1 ms (the voltage the motor integrates over the baseline's sample), so
-that the index compares the same thing at every sample rate. The reduction is
+that the index compares the same thing at every sample rate (the index of the run's own
+samples is kept beside it: at 4 kHz, with the same noise per sample, most of the averaged
+index's fall is the averaging of four independent noise samples, about 1/sqrt(4)). The reduction is
 1 - chatter / chatter(baseline), beside the paper's 75 %; the price is the RMS tracking
 error of the same run against the baseline's.
 
@@ -127,6 +129,9 @@ class RemedyResult:
     remedies : tuple of str
     chatter_V : float
         Chatter index [V] (on the 1 ms grid).
+    chatter_per_sample_V : float
+        Chatter index of the run's own samples [V] (the same as ``chatter_V`` at 1 ms; per
+        0.25 ms sample at 4 kHz, not averaged).
     chatter_reduction : float
         1 - chatter_V / baseline chatter [fraction] (the paper's is 0.75).
     rms_error_rad : float
@@ -139,11 +144,13 @@ class RemedyResult:
     chatter_reduction: float
     rms_error_rad: float
     error_price: float
+    chatter_per_sample_V: float
 
     def as_dict(self) -> dict:
         """The ``chatter_remedies`` entry of ``compare --json``."""
         return {"name": self.name, "chatter_V": self.chatter_V, "chatter_reduction": self.chatter_reduction,
-                "rms_error_rad": self.rms_error_rad, "error_price": self.error_price}
+                "rms_error_rad": self.rms_error_rad, "error_price": self.error_price,
+                "chatter_per_sample_V": self.chatter_per_sample_V}
 
 
 @dataclass
@@ -189,7 +196,8 @@ def chatter_study(max_error_price: float = MAX_ERROR_PRICE) -> ChatterStudy:
     def result(name, names, run):
         c, e = chatter_on_grid(run), _rms_error(run)
         return RemedyResult(name=name, remedies=tuple(names), chatter_V=c, chatter_reduction=1.0 - c / c0,
-                            rms_error_rad=e, error_price=e / e0 - 1.0)
+                            rms_error_rad=e, error_price=e / e0 - 1.0,
+                            chatter_per_sample_V=chatter_index(run.u, run.settings.window_start()))
 
     baseline = result("figure4_baseline", (), base_run)
     pid = result("linear_pid", (), remedied_run((), m1=0.0))

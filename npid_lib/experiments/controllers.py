@@ -28,6 +28,12 @@ grid :data:`SS_GRID` is searched for the smallest ITAE, the integral of t |e(t)|
 not overshoot more than the linear PID's and (b) keeps its command inside the amplifier's
 +-10 V (never saturates).
 
+Matched error (:func:`matched_error_gain`): the comparison at equal m1 is not a comparison at
+equal tracking: linear high gain at m1 = 5 tracks far better than Eqn (35) at m1 = 5. The
+linear gain whose Figure 4 RMS error equals Eqn (35)'s is found by a root find on m1
+(:data:`MATCH_BRACKET_M1`, to :data:`MATCH_XTOL_M1`) and run through the same sweep, step,
+residual and chatter, beside Eqn (35).
+
 This module is numbers only; it draws nothing.
 """
 from __future__ import annotations
@@ -37,6 +43,7 @@ import itertools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import scipy.optimize
 
 from ..paper import published
 from ..servo.controller import ControllerParams
@@ -55,6 +62,9 @@ NPID_M1 = FIGURE4_M1
 #: The Eqn (2) tuning grid: mu [1/rad], g_p [V/rad], lambda [1/rad].
 SS_GRID = {"ss_mu": (0.0, 5.0, 10.0, 20.0, 50.0), "ss_g_p": (0.0, 2.0, 5.0, 10.0, 20.0, 50.0),
            "ss_lambda": (0.0, 2.0, 5.0, 10.0, 20.0)}
+#: The m1 interval searched for the linear gain of Eqn (35)'s Figure 4 error, and the root's tolerance.
+MATCH_BRACKET_M1 = (1.0, 2.0)
+MATCH_XTOL_M1 = 1e-3
 #: The controllers compared, in the order they are printed.
 CONTROLLER_NAMES = (("linear_pid",) + tuple(f"linear_high_gain_m1_{m:g}" for m in HIGH_GAIN_M1)
                     + ("phase_rule_eqn3", "shahruz_schwartz_eqn2", "switched_eqn17", "smoothed_eqn35"))
@@ -112,13 +122,25 @@ def tune_shahruz_schwartz() -> ShahruzSchwartzTuning:
                                  overshoot_limit=pid["overshoot"], candidates=n, feasible=feasible)
 
 
+def linear_high_gain_controller(m1: float) -> ControllerParams:
+    """Linear high gain: K0 with kp = 33.33 (1 + m1), the loop's own m1 = 0 (k1 = 0: a linear PID)."""
+    return ControllerParams(K0=tuple(high_gain_K0(m1)))
+
+
+def law_label(ctrl: ControllerParams) -> str:
+    """The law a ControllerParams runs, in words: ``linear (K0)`` when its high gain is never used."""
+    if ctrl.law in ("smoothed_eqn35", "switched_eqn17", "phase_eqn3") and ctrl.m1 == 0.0:
+        return "linear (K0)"
+    return ctrl.law
+
+
 def controller(name: str) -> ControllerParams:
     """The ControllerParams of one compared controller (names: :data:`CONTROLLER_NAMES`)."""
     if name == "linear_pid":
         return ControllerParams()
     for m in HIGH_GAIN_M1:
         if name == f"linear_high_gain_m1_{m:g}":
-            return ControllerParams(K0=tuple(high_gain_K0(m)))
+            return linear_high_gain_controller(m)
     if name == "phase_rule_eqn3":
         return ControllerParams(law="phase_eqn3", m1=NPID_M1)
     if name == "shahruz_schwartz_eqn2":
@@ -179,9 +201,12 @@ class ControllerResult:
                 "residual_rad": self.residual_rad, "figure4_rms_error_rad": self.figure4_rms_error_rad}
 
 
-def run_controller(name: str, freq=FREQUENCIES_RAD_S) -> ControllerResult:
-    """The sweep, Table 2's residual, the step and the Figure 4 chatter of one controller."""
-    ctrl = controller(name)
+def run_controller(name: str, freq=FREQUENCIES_RAD_S, ctrl: ControllerParams | None = None) -> ControllerResult:
+    """The sweep, Table 2's residual, the step and the Figure 4 chatter of one controller.
+
+    ``ctrl`` runs a controller outside :data:`CONTROLLER_NAMES` under the label ``name``.
+    """
+    ctrl = controller(name) if ctrl is None else ctrl
     freqs = np.atleast_1d(np.asarray(freq, dtype=float)).ravel()
 
     def metrics(w: float) -> dict:
@@ -223,3 +248,62 @@ def compare_controllers(names=CONTROLLER_NAMES, freq=FREQUENCIES_RAD_S) -> Contr
     return ControllerComparison(results=results, tuning=tune_shahruz_schwartz(),
                                 settings=dict(amplitude=AMPLITUDE_RAD, duration=DURATION_S, settle=SETTLE_S,
                                               step_rad=STEP_RAD, figure4_freq=FIGURE4_FREQ_RAD_S, seed=SEED))
+
+
+def figure4_rms_error(ctrl: ControllerParams) -> float:
+    """RMS tracking error [rad] of ``ctrl`` at the Figure 4 setting (steady-state window)."""
+    return run_summary(figure4_run(ctrl), SETTLE_S)["rms_error_rad"]
+
+
+@dataclass
+class MatchedError:
+    """Linear high gain tuned to Eqn (35)'s Figure 4 RMS error, beside Eqn (35) (module docstring).
+
+    Attributes
+    ----------
+    m1 : float
+        The linear gain's kp = 33.33 (1 + m1) at which its Figure 4 RMS error equals the target [1].
+    target_rms_error_rad : float
+        Eqn (35)'s Figure 4 RMS error [rad].
+    linear, npid : ControllerResult
+        The matched linear gain (name ``linear_high_gain_matched``) and ``smoothed_eqn35``.
+    evaluations : int
+        Figure 4 runs the root find made.
+    """
+
+    m1: float
+    target_rms_error_rad: float
+    linear: ControllerResult
+    npid: ControllerResult
+    evaluations: int
+
+    def as_dict(self) -> dict:
+        """The ``matched_error`` entry of ``compare --json``."""
+        return {"m1": self.m1, "target_rms_error_rad": self.target_rms_error_rad,
+                "linear": self.linear.as_dict(), "npid": self.npid.as_dict(), "evaluations": self.evaluations}
+
+
+@functools.lru_cache(maxsize=1)
+def matched_error_gain(bracket=MATCH_BRACKET_M1, xtol: float = MATCH_XTOL_M1) -> MatchedError:
+    """The m1 of linear high gain whose Figure 4 RMS error equals Eqn (35)'s, both run in full.
+
+    Brent's method on m1 within ``bracket`` (the error falls with m1: at the ends it is above
+    and below Eqn 35's) to ``xtol``.
+    """
+    lo, hi = (float(v) for v in bracket)
+    if not 0.0 <= lo < hi:
+        raise ValueError(f"bracket: expected 0 <= low < high, got {bracket!r}")
+    npid = run_controller("smoothed_eqn35")
+    target = npid.figure4_rms_error_rad
+    calls = [0]
+
+    def gap(m1: float) -> float:
+        calls[0] += 1
+        return figure4_rms_error(linear_high_gain_controller(m1)) - target
+
+    if gap(lo) * gap(hi) > 0:
+        raise ValueError(f"bracket: the linear gain's Figure 4 error does not cross Eqn (35)'s "
+                         f"{1e3 * target:.3f} mrad between m1 = {lo:g} and {hi:g}")
+    m1 = float(scipy.optimize.brentq(gap, lo, hi, xtol=xtol))
+    linear = run_controller("linear_high_gain_matched", ctrl=linear_high_gain_controller(m1))
+    return MatchedError(m1=m1, target_rms_error_rad=target, linear=linear, npid=npid, evaluations=calls[0])

@@ -19,6 +19,14 @@ simulator: u_k = kd edot_k + kp e_k + ki z_k, z_{k+1} = z_k + Ts e_k, no delay u
 * the tracking error |S(jw)| = |1 / (1 + L(jw))| and the command |C S(jw)| per unit
   reference over the Figure 5 frequencies (the controller runs on the full desired state,
   so e = S r exactly for a linear loop);
+* the zeros: those of the controller on the error, kd s^2 + kp s + ki = 0, and the zero of
+  the reference path y/r the suite's step sees, -ki/kp (the step's desired velocity is zero, so
+  the derivative acts on the measurement: y/r = b (kp s + ki) / (s^3 + (a0 + b kd) s^2 + b kp s
+  + b ki)); the slow real pole, its mode's amplitude in the unit step response and the damping
+  ratio of the complex pair (what sets the overshoot);
+* the response y(t) to a step :data:`DISTURBANCE_V` at the plant input (a load disturbance,
+  y/d = b s / (s^3 + ...): no zero near the slow pole, which it therefore excites) at
+  :data:`DISTURBANCE_TIMES_S`, and its peak;
 * the noise-to-command gains: the RMS command per unit RMS white sample noise on the
   potentiometer (rad -> V) and on the tachometer (rad/s -> V) of the sampled loop, its H2
   norm sqrt(sum_k h_k^2) (from the discrete Lyapunov equation), and the RMS command the
@@ -41,6 +49,12 @@ from ..paper.srv02b import A0, B_PRINTED, K0_PRINTED
 
 #: The m1 of the linear high-gain comparison (Figure 5's NPID values).
 HIGH_GAIN_M1 = (1.0, 2.0, 5.0)
+#: The load disturbance of the analysis: a step at the plant input [V], and when y is read [s].
+DISTURBANCE_V = 1.0
+DISTURBANCE_TIMES_S = (1.0, 2.0, 4.0)
+#: Length and resolution of the continuous disturbance response [s].
+DISTURBANCE_HORIZON_S = 8.0
+DISTURBANCE_DT_S = 1e-4
 
 
 def high_gain_K0(m1: float, K0=K0_PRINTED) -> np.ndarray:
@@ -171,6 +185,40 @@ def _step(sys_r, ts: float | None) -> tuple[float, float]:
     return float(max(0.0, y.max() - 1.0)), float(np.max(np.abs(u)))
 
 
+def _zeros_and_modes(K, a0: float, b: float) -> dict:
+    """Zeros, slow pole, its step-mode amplitude and the pair's damping (continuous loop)."""
+    kd, kp, ki = K
+    den = np.poly1d([1.0, a0 + b * kd, b * kp, b * ki])
+    poles = den.roots
+    real = poles[np.abs(poles.imag) < 1e-9 * np.abs(poles)].real
+    slow = float(real.max())
+    num = np.poly1d([b * kp, b * ki])
+    pair = poles[np.abs(poles.imag) >= 1e-9 * np.abs(poles)]
+    return {"controller_zeros": np.sort_complex(np.roots([kd, kp, ki]).astype(complex)),
+            "reference_zero": float(-ki / kp), "slow_pole": slow,
+            "slow_mode_step_residue": float(num(slow) / (slow * den.deriv()(slow))),
+            "pair_damping": float(-pair[0].real / abs(pair[0])) if pair.size else float("nan")}
+
+
+def disturbance_response(K, a0: float = A0, b: float = B_PRINTED, d_V: float = DISTURBANCE_V,
+                         horizon_s: float = DISTURBANCE_HORIZON_S, dt_s: float = DISTURBANCE_DT_S):
+    """y(t) [rad] of the continuous linear loop after a step ``d_V`` [V] at the plant input.
+
+    y/d = b s / (s^3 + (a0 + b kd) s^2 + b kp s + b ki) (the reference is zero).
+
+    Returns
+    -------
+    t : (N,) ndarray [s]
+    y : (N,) ndarray [rad]
+    """
+    import control
+
+    kd, kp, ki = _checks.row("K", K, 3).ravel()
+    t = np.arange(0.0, _checks.positive("horizon_s", horizon_s) + dt_s / 2, _checks.positive("dt_s", dt_s))
+    g = control.tf([b * d_V, 0.0], [1.0, a0 + b * kd, b * kp, b * ki])
+    return t, np.asarray(control.step_response(g, T=t).outputs, dtype=float).ravel()
+
+
 @dataclass
 class LinearGainAnalysis:
     """The linear analysis of one PID gain vector (see the module docstring).
@@ -210,6 +258,20 @@ class LinearGainAnalysis:
         RMS command per RMS white sample noise of each sensor, sampled loop (H2 norms).
     noise_rms_command_V : float
         RMS command produced by the given sensor noise (both sensors, independent) [V].
+    controller_zeros : (2,) complex ndarray
+        Roots of kd s^2 + kp s + ki [1/s] (the PID acting on the error).
+    reference_zero : float
+        -ki / kp [1/s], the zero of y/r with the derivative on the measurement (the step).
+    slow_pole : float
+        The real closed-loop pole nearest the origin [1/s] (continuous).
+    slow_mode_step_residue : float
+        Amplitude of exp(slow_pole t) in the unit step response y/r [1].
+    pair_damping : float
+        Damping ratio of the complex closed-loop pair (nan when every pole is real).
+    disturbance_times_s, disturbance_y_rad : (3,) ndarray
+        y [rad] at those times [s] after a :data:`DISTURBANCE_V` step at the plant input.
+    disturbance_peak_rad, disturbance_peak_time_s : float
+        The largest y of that response [rad] and when [s].
     """
 
     m1: float
@@ -232,6 +294,15 @@ class LinearGainAnalysis:
     noise_gain_pot_V_per_rad: float
     noise_gain_tach_V_s_per_rad: float
     noise_rms_command_V: float
+    controller_zeros: np.ndarray
+    reference_zero: float
+    slow_pole: float
+    slow_mode_step_residue: float
+    pair_damping: float
+    disturbance_times_s: np.ndarray
+    disturbance_y_rad: np.ndarray
+    disturbance_peak_rad: float
+    disturbance_peak_time_s: float
 
 
 def analyse_gain(m1: float, noise_pot_rad: float, noise_tach_rad_s: float, ts: float = 1e-3,
@@ -277,6 +348,8 @@ def analyse_gain(m1: float, noise_pot_rad: float, noise_tach_rad_s: float, ts: f
     stable_d = bool(np.all(np.abs(pz) < 1.0))
     g_pot = _h2_discrete(cl_d[1, 2]) if stable_d else float("inf")
     g_tach = _h2_discrete(cl_d[1, 3]) if stable_d else float("inf")
+    td, yd = disturbance_response(K, a0, b)
+    t_read = np.asarray(DISTURBANCE_TIMES_S)
     return LinearGainAnalysis(
         m1=float(m1), K=K, ts=ts, poles_continuous=np.sort_complex(pc), poles_sampled_z=np.sort_complex(pz),
         poles_sampled_s=np.sort_complex(np.log(pz.astype(complex)) / ts),
@@ -287,6 +360,8 @@ def analyse_gain(m1: float, noise_pot_rad: float, noise_tach_rad_s: float, ts: f
         frequency_rad_s=w, tracking_gain=np.abs(S), command_gain_V_per_rad=np.abs(C * S),
         noise_gain_pot_V_per_rad=g_pot, noise_gain_tach_V_s_per_rad=g_tach,
         noise_rms_command_V=float(np.hypot(sp * g_pot, st * g_tach)),
+        **_zeros_and_modes(K, a0, b), disturbance_times_s=t_read, disturbance_y_rad=np.interp(t_read, td, yd),
+        disturbance_peak_rad=float(yd.max()), disturbance_peak_time_s=float(td[np.argmax(yd)]),
     )
 
 

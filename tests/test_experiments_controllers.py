@@ -136,3 +136,39 @@ def test_best_combination_obeys_the_price_limit(study):
     assert all(r.chatter_reduction <= study.best.chatter_reduction for r in study.combinations
                if r.error_price <= chatter.MAX_ERROR_PRICE)
     assert study.best.chatter_reduction > max(r.chatter_reduction for r in study.alone)
+
+
+def test_linear_controllers_are_labelled_linear():
+    assert controllers.law_label(controllers.controller("linear_pid")) == "linear (K0)"
+    assert controllers.law_label(controllers.controller("linear_high_gain_m1_5")) == "linear (K0)"
+    assert controllers.law_label(controllers.controller("smoothed_eqn35")) == "smoothed_eqn35"
+    assert controllers.law_label(controllers.controller("shahruz_schwartz_eqn2")) == "shahruz_schwartz_eqn2"
+
+
+def test_matched_error_gain_has_eqn35_figure4_error():
+    m = controllers.matched_error_gain()
+    assert controllers.MATCH_BRACKET_M1[0] < m.m1 < controllers.MATCH_BRACKET_M1[1]
+    run = controllers.figure4_run(ControllerParams(K0=tuple(high_gain_K0(m.m1))))
+    e = run_summary(run, SETTLE_S)["rms_error_rad"]
+    npid = run_summary(controllers.figure4_run(ControllerParams(m1=5.0)), SETTLE_S)
+    assert m.target_rms_error_rad == pytest.approx(npid["rms_error_rad"], rel=1e-12)
+    assert e == pytest.approx(m.target_rms_error_rad, rel=2e-3)  # the root find's tolerance on m1
+    assert m.linear.figure4_rms_error_rad == pytest.approx(e, rel=1e-12)
+    assert m.linear.chatter_V == pytest.approx(run_summary(run, SETTLE_S)["chatter_V"], rel=1e-12)
+    assert m.npid.chatter_V < m.linear.chatter_V  # at equal error NPID still chatters less ...
+    assert m.linear.chatter_V < 1.5 * m.npid.chatter_V  # ... but by far less than the 4.3x at equal m1
+
+
+def test_matched_error_bracket_is_checked():
+    with pytest.raises(ValueError, match="bracket"):
+        controllers.matched_error_gain(bracket=(2.0, 1.0))
+    with pytest.raises(ValueError, match="bracket"):
+        controllers.matched_error_gain(bracket=(3.0, 5.0))
+
+
+def test_per_sample_chatter_is_the_runs_own_index(study):
+    fast = next(r for r in study.alone if r.name == "sample_rate_4_khz")
+    run = chatter.remedied_run(("sample_rate_4_khz",))
+    assert fast.chatter_per_sample_V == pytest.approx(chatter_index(run.u, run.settings.window_start()), rel=1e-12)
+    assert fast.chatter_per_sample_V > 1.5 * fast.chatter_V  # the 1 ms index averages four samples
+    assert study.baseline.chatter_per_sample_V == study.baseline.chatter_V

@@ -89,6 +89,71 @@ def test_step_overshoot_matches_the_linear_simulated_step(analyses):
     assert a.step_peak_command_V_per_rad == pytest.approx(a.K[1], rel=1e-9)  # kp on the step at t = 0
 
 
+@pytest.mark.parametrize("m1", [0.0, 1.0, 5.0])
+def test_zeros_are_the_pid_roots_and_minus_ki_over_kp(analyses, m1):
+    a = analyses[m1]
+    kd, kp, ki = a.K
+    for z in a.controller_zeros:
+        assert abs(kd * z ** 2 + kp * z + ki) < 1e-9 * kp
+    assert a.reference_zero == pytest.approx(-ki / kp)
+    real = a.poles_continuous[np.abs(a.poles_continuous.imag) < 1e-9].real
+    assert a.slow_pole == pytest.approx(real.max())
+
+
+def test_at_m1_5_the_zeros_are_apart_and_the_slow_pole_sits_on_minus_ki_over_kp(analyses):
+    a = analyses[5.0]
+    assert np.sort(a.controller_zeros.real) == pytest.approx([-71.48, -0.504], abs=0.01)  # not a double zero
+    assert a.slow_pole == pytest.approx(-0.504, abs=0.001)
+    assert abs(a.slow_pole - a.reference_zero) < 0.01 * abs(a.slow_pole)  # nearly cancelled in y/r
+    assert np.all(np.abs(analyses[0.0].controller_zeros + 6.0) < 0.11)  # the PID's near-double zero at -6
+
+
+@pytest.mark.parametrize("m1", [0.0, 5.0])
+def test_slow_mode_amplitude_is_the_late_step_response(analyses, m1):
+    a = analyses[m1]
+    kd, kp, ki = a.K
+    t = np.linspace(0.0, 4.0, 40001)
+    y = control.step_response(control.tf([B_PRINTED * kp, B_PRINTED * ki], [1.0, A0 + B_PRINTED * kd,
+                                                                               B_PRINTED * kp, B_PRINTED * ki]),
+                              T=t).outputs
+    i = np.searchsorted(t, 2.0)  # the faster poles have died out
+    assert (y[i] - 1.0) == pytest.approx(a.slow_mode_step_residue * np.exp(a.slow_pole * t[i]), rel=1e-3)
+
+
+@pytest.mark.parametrize("m1", [0.0, 5.0])
+def test_load_disturbance_response_integrates_the_loop(analyses, m1):
+    import scipy.integrate
+
+    a = analyses[m1]
+    kd, kp, ki = a.K
+
+    def f(_t, x):
+        v, y, z = x
+        u = -kd * v - kp * y + ki * z + 1.0  # 1 V step at the plant input
+        return [-A0 * v + B_PRINTED * u, v, -y]
+
+    sol = scipy.integrate.solve_ivp(f, (0.0, 4.0), [0.0, 0.0, 0.0], t_eval=a.disturbance_times_s,
+                                    rtol=1e-10, atol=1e-13, method="LSODA")
+    assert a.disturbance_y_rad == pytest.approx(sol.y[1], rel=1e-3, abs=1e-7)
+
+
+def test_the_stiff_loop_holds_a_load_disturbance_longer(analyses):
+    pid, stiff = analyses[0.0], analyses[5.0]
+    assert 1e3 * stiff.disturbance_y_rad == pytest.approx([3.07, 1.85, 0.68], abs=0.01)
+    assert np.all(stiff.disturbance_y_rad > pid.disturbance_y_rad)  # a slow tail ...
+    assert stiff.disturbance_peak_rad < pid.disturbance_peak_rad / 3  # ... after a smaller peak
+
+
+def test_step_overshoot_is_that_of_the_derivative_on_the_measurement(analyses):
+    a = analyses[0.0]
+    kd, kp, ki = a.K
+    den = [1.0, A0 + B_PRINTED * kd, B_PRINTED * kp, B_PRINTED * ki]
+    t = np.linspace(0.0, 3.0, 30001)
+    on_error = control.step_response(control.tf([B_PRINTED * kd, B_PRINTED * kp, B_PRINTED * ki], den), T=t)
+    assert a.step_overshoot_continuous == pytest.approx(0.189, abs=0.001)
+    assert float(on_error.outputs.max() - 1.0) == pytest.approx(0.147, abs=0.001)  # a different number
+
+
 def test_bad_inputs_name_the_parameter():
     with pytest.raises(ValueError, match="m1"):
         high_gain_K0(-1.0)

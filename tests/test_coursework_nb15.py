@@ -33,27 +33,35 @@ def test_15_1_is_the_phase_margin_of_the_stiff_loop(capsys):
 
 def test_15_2_is_the_simulated_noise_command(capsys):
     servo = ServoParams()
-    run = simulate(Sinusoid(0.0, 1.0), K0=(2.778, 133.32, 100.0), m1=0.0, friction=False, quantization=False,
+    kp = 33.33 * 11
+    run = simulate(Sinusoid(0.0, 1.0), K0=(2.778, kp, 100.0), m1=0.0, friction=False, quantization=False,
                    noise=True, seed=5, duration=60.0)
     rms = float(np.sqrt(np.mean(run.u[5000:] ** 2)))
     value = exercise("15.2").expected()
-    assert value == pytest.approx(rms, rel=0.03)
+    assert value == pytest.approx(rms, rel=0.012)
     assert check("15.2", rms)  # a simulation answer is accepted
-    assert servo.pot_lsb * 133.32 < value  # more than the potentiometer noise through kp alone
-    not_yet_without_answer(capsys, "15.2", servo.pot_lsb * 133.32, value)  # pot noise times kp only
+    assert check("15.2", float(f"{value:.3g}"))  # so is the H2 value to three digits
+    assert servo.pot_lsb * kp < value  # more than the potentiometer noise through kp alone
+    not_yet_without_answer(capsys, "15.2", servo.pot_lsb * kp, value)  # pot noise times kp only
+    # section 2's table (m1 = 2 and 5) stretched to m1 = 10 is not accepted
+    v2, v5 = (nb15._analysis(m).noise_rms_command_V for m in (2.0, 5.0))
+    not_yet_without_answer(capsys, "15.2", v5 + (v5 - v2) / 3.0 * 5.0, value)
 
 
-def test_15_3_phase_rule_chatters_more(capsys):
-    runs = {law: simulate(freq=1.0, amplitude=0.2, m1=5.0, noise=True, seed=0, law=law)
+def test_15_3_is_the_chatter_ratio_at_m1_2(capsys):
+    runs = {law: simulate(freq=1.0, amplitude=0.2, m1=2.0, noise=True, seed=0, law=law)
             for law in ("phase_eqn3", "smoothed_eqn35")}
     c = {law: chatter_index(r.u, r.settings.window_start()) for law, r in runs.items()}
-    want = "more" if c["phase_eqn3"] > c["smoothed_eqn35"] else "less"
-    assert exercise("15.3").expected() == want == "more"
-    assert check("15.3", " More ")
-    out = capsys.readouterr().out
-    assert "right" in out
-    assert not check("15.3", "less")
-    assert "not yet" in capsys.readouterr().out
+    ratio = c["phase_eqn3"] / c["smoothed_eqn35"]
+    value = exercise("15.3").expected()
+    assert value == pytest.approx(ratio, rel=1e-9)
+    assert check("15.3", float(f"{ratio:.3f}"))  # printed precision passes
+    assert value > 1.0
+    not_yet_without_answer(capsys, "15.3", c["phase_eqn3"] - c["smoothed_eqn35"], value)  # a difference
+    m5 = {law: simulate(freq=1.0, amplitude=0.2, m1=5.0, noise=True, seed=0, law=law)
+          for law in ("phase_eqn3", "smoothed_eqn35")}
+    r5 = {law: chatter_index(r.u, r.settings.window_start()) for law, r in m5.items()}
+    not_yet_without_answer(capsys, "15.3", r5["phase_eqn3"] / r5["smoothed_eqn35"], value)  # section 3's m1
 
 
 def test_15_4_is_one_minus_the_chatter_ratio(capsys):
@@ -69,6 +77,7 @@ def test_15_4_is_one_minus_the_chatter_ratio(capsys):
     value = exercise("15.4").expected()
     assert value == pytest.approx(want, rel=1e-9)
     assert check("15.4", want)
+    assert check("15.4", float(f"{want:.3f}"))  # the printed precision is accepted
     not_yet_without_answer(capsys, "15.4", 100 * want, value)  # a per cent
     raw = 1.0 - chatter_index(fast.u, i0) / c0  # the 4 kHz command not averaged to 1 ms
     not_yet_without_answer(capsys, "15.4", raw, value)

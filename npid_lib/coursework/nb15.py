@@ -9,7 +9,8 @@ from __future__ import annotations
 from functools import lru_cache
 
 from ..experiments import chatter
-from ..experiments.controllers import controller, figure4_run
+from ..experiments.controllers import figure4_run
+from ..servo.controller import ControllerParams
 from ..servo.metrics import run_summary
 from ..servo.plant import ServoParams
 from ..theory.linear_high_gain import analyse_gain
@@ -17,8 +18,10 @@ from .feedback import Exercise
 
 #: Exercise 15.1: the m1 of the linear high gain whose continuous phase margin is asked for.
 PM_M1 = 5.0
-#: Exercise 15.2: the m1 whose noise-to-command RMS is asked for.
-NOISE_M1 = 3.0
+#: Exercise 15.2: the m1 whose noise-to-command RMS is asked for (beyond section 2's table: not interpolated).
+NOISE_M1 = 10.0
+#: Exercise 15.3: the m1 at which the phase rule's chatter is compared with Eqn (35)'s (section 3 runs m1 = 5).
+CHATTER_M1 = 2.0
 #: Exercise 15.4: the remedies combined.
 COMBINATION = ("quiet_sensors", "sample_rate_4_khz")
 
@@ -39,11 +42,11 @@ def noise_rms_command_V() -> float:
     return _analysis(NOISE_M1).noise_rms_command_V
 
 
-def phase_rule_chatters_more() -> str:
-    """"more" when Eqn (3) chatters more than Eqn (35) at the Figure 4 setting, else "less"."""
-    c3 = run_summary(figure4_run(controller("phase_rule_eqn3")))["chatter_V"]
-    c35 = run_summary(figure4_run(controller("smoothed_eqn35")))["chatter_V"]
-    return "more" if c3 > c35 else "less"
+def phase_rule_chatter_ratio() -> float:
+    """Chatter of Eqn (3) over that of Eqn (35), both with m1 = CHATTER_M1, at the Figure 4 setting [1]."""
+    c3 = run_summary(figure4_run(ControllerParams(law="phase_eqn3", m1=CHATTER_M1)))["chatter_V"]
+    c35 = run_summary(figure4_run(ControllerParams(law="smoothed_eqn35", m1=CHATTER_M1)))["chatter_V"]
+    return c3 / c35
 
 
 def combination_reduction() -> float:
@@ -57,15 +60,17 @@ EXERCISES = (
              hint="build L(s) = (kd s + kp + ki/s) b / (s (s + a0)) with control.tf, kp = 33.33 (1 + m1), "
                   "and take the phase margin of control.stability_margins (degrees); the loop is broken at "
                   "the plant input, and it is the continuous loop that is asked for."),
-    Exercise("15.2", "number", noise_rms_command_V, rel=0.03,
-             hint="either the H2 gains of section 2 (analyse_gain(...).noise_rms_command_V) or a long seeded "
-                  "run with a zero reference, friction and quantization off and noise on (K0 with kp raised, "
-                  "m1 = 0): the RMS of u after the transient, in volts."),
-    Exercise("15.3", "choice", phase_rule_chatters_more, choices=("more", "less"),
-             hint="run figure4_run(controller(name)) for 'phase_rule_eqn3' and 'smoothed_eqn35' and compare "
-                  "run_summary(...)['chatter_V']; think first about what sgn(e) = sgn(edot) does when e and "
-                  "edot are a few quantization levels."),
-    Exercise("15.4", "number", combination_reduction, rel=1e-6,
+    Exercise("15.2", "number", noise_rms_command_V, rel=0.012,
+             hint="either the H2 gains of section 2 (analyse_gain(m1, pot noise, tach noise).noise_rms_command_V) "
+                  "or a seeded run of at least 60 s with a zero reference, friction and quantization off and "
+                  "noise on (K0 with kp raised, m1 = 0): the RMS of u after the transient, in volts. Section 2's "
+                  "table stops at m1 = 5; stretching it is not accurate enough."),
+    Exercise("15.3", "number", phase_rule_chatter_ratio, rel=5e-3,
+             hint="run figure4_run(ControllerParams(law=..., m1=2.0)) for law 'phase_eqn3' and 'smoothed_eqn35' "
+                  "and divide the first run_summary(...)['chatter_V'] by the second (a ratio, not a difference; "
+                  "section 3's table is at m1 = 5, not 2)."),
+    Exercise("15.4", "number", combination_reduction, rel=5e-3,
              hint="1 - chatter / baseline chatter, both with chatter.chatter_on_grid (the 4 kHz run is "
-                  "averaged to 1 ms first) of chatter.remedied_run(names); a fraction, not a per cent."),
+                  "averaged to 1 ms first) of chatter.remedied_run(names); a fraction, not a per cent; "
+                  "keep at least three significant digits."),
 )

@@ -61,3 +61,17 @@ def test_remedies_bars_are_the_reductions():
     rows = [r for r in study.table() if r.name not in ("figure4_baseline", "differenced_velocity")]
     assert [b.get_width() for b in bars] == pytest.approx([100 * r.chatter_reduction for r in rows])
     assert arts[1].get_xdata()[0] == pytest.approx(75.0)
+
+
+def test_disturbance_draws_the_analysed_response():
+    from npid_lib.servo.plant import ServoParams
+    from npid_lib.theory.linear_high_gain import linear_high_gain
+
+    s = ServoParams()
+    analyses = linear_high_gain(s.pot_lsb, s.tach_lsb, m1=(0.0, 5.0))
+    lines = pc.disturbance(analyses)
+    assert [ln.get_label() for ln in lines] == ["linear_pid", "linear_high_gain_m1_5"]
+    for ln, a in zip(lines, analyses):
+        t, y = ln.get_data()
+        assert np.interp(a.disturbance_times_s, t, y) == pytest.approx(1e3 * a.disturbance_y_rad, rel=1e-6)
+        assert mcolors.same_color(ln.get_color(), CONTROLLER_COLORS[ln.get_label()])

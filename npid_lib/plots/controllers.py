@@ -1,5 +1,6 @@
 """Plot helpers of the controller comparison (notebook 15): the sweep per law, the error-chatter
-trade-off, step responses, and the chatter remedies against the paper's 75 %.
+trade-off, step responses, the linear loops' response to a load disturbance, and the chatter
+remedies against the paper's 75 %.
 
 Each helper takes ``ax=None`` (new axes when None), returns the list of artists it drew for
 the data, never calls ``plt.show()`` and applies the suite's style inside ``style_context``.
@@ -11,6 +12,7 @@ import numpy as np
 
 from ..experiments.chatter import ChatterStudy
 from ..experiments.controllers import ControllerComparison
+from ..theory.linear_high_gain import DISTURBANCE_V, disturbance_response
 from .style import CONTROLLER_COLORS, GUIDE_COLOR, NPID_COLOR, PAPER_COLOR, REFERENCE_COLOR, new_axes, style_context
 
 #: The sweep metrics :func:`sweep` can draw, with their axis labels.
@@ -65,6 +67,22 @@ def steps(runs: dict, ax=None) -> list:
         ax.set_xlabel("t [s]")
         ax.set_ylabel("y [rad]")
         ax.legend(ncol=2)
+    return lines
+
+
+def disturbance(analyses, ax=None, horizon_s: float = 4.0) -> list:
+    """y(t) of each linear gain (``LinearGainAnalysis`` list) after a step of DISTURBANCE_V at the plant input [mrad]."""
+    with style_context():
+        ax = new_axes(ax)
+        lines = []
+        for a in analyses:
+            name = "linear_pid" if a.m1 == 0.0 else f"linear_high_gain_m1_{a.m1:g}"
+            t, y = disturbance_response(a.K, horizon_s=horizon_s)
+            lines += ax.plot(t, 1e3 * y, color=CONTROLLER_COLORS[name], lw=1.2, label=name)
+        ax.axhline(0.0, color=GUIDE_COLOR, lw=0.8)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(f"y after a {DISTURBANCE_V:g} V input step [mrad]")
+        ax.legend()
     return lines
 
 

@@ -74,19 +74,24 @@ def _zeros(z) -> str:
     return ", ".join(f"{v.real:.2f}±{abs(v.imag):.2f}j" for v in z if v.imag > 0)
 
 
+def _damping(zeta: float) -> str:
+    return f"{zeta:6.3f}" if np.isfinite(zeta) else f"{'-':>6s}"
+
+
 def zero_lines(analyses) -> list[str]:
     """Zeros, the slow pole and a 1 V load disturbance per linear gain (continuous loop)."""
     a0 = analyses[0]
     times = "".join(f" {f'y({t:g} s)':>8s}" for t in a0.disturbance_times_s)
     lines = ["zeros and the slow pole (continuous loop): PID zeros kd s^2 + kp s + ki = 0; reference zero",
              "-ki/kp (y/r of the step, derivative on the measurement); residue: the slow mode's amplitude in",
-             "the unit step; zeta: damping of the complex pair; y after a 1 V step at the plant input [mrad]",
+             "the unit step; zeta: damping of the complex pair (-: every pole real); y(t): after a 1 V step",
+             "at the plant input [mrad]",
              f"{'m1':>3s} {'PID zeros [1/s]':<18s} {'ref zero':>8s} {'slow pole':>9s} {'residue':>8s} "
              f"{'zeta':>6s}{times} {'peak y':>7s} {'at':>6s}"]
     for a in analyses:
         ys = "".join(f" {1e3 * y:8.2f}" for y in a.disturbance_y_rad)
         lines.append(f"{a.m1:3g} {_zeros(a.controller_zeros):<18s} {a.reference_zero:8.3f} {a.slow_pole:9.3f} "
-                     f"{a.slow_mode_step_residue:8.4f} {a.pair_damping:6.3f}{ys} "
+                     f"{a.slow_mode_step_residue:8.4f} {_damping(a.pair_damping)}{ys} "
                      f"{1e3 * a.disturbance_peak_rad:7.2f} {a.disturbance_peak_time_s:5.3f}s")
     return lines
 

@@ -8,7 +8,7 @@ Kusik's chatter remedies, each alone and the best combination, against the Figur
 setting and the paper's 75 %; then linear high gain at Eqn (35)'s Figure 4 error (m1 by a
 root find) beside Eqn (35); then the linear analysis of high gain (poles, margins at the
 plant input, noise-to-command gain; zeros, the slow pole and a 1 V load disturbance). Each
---controller name at most once. About 10-17 s once the simulator is compiled (2 shared cores).
+--controller name at most once. About 10-25 s once the simulator is compiled (2 shared cores).
 """
 from __future__ import annotations
 

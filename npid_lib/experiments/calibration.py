@@ -1,11 +1,13 @@
-"""Calibrate the simulated servo on PID evidence alone, then predict the NPID claims out of sample (notebook 14).
+"""Calibrate the simulated servo on PID evidence, then score the NPID claims (notebook 14).
 
 The protocol
     1. **Readings.** Each choice the paper leaves unstated (:data:`READINGS`) has a few
        discrete readings, each pinned by a physical prior (what the experiment's software and
        hardware plausibly did), and the prior reading the simulator's defaults use
-       (:data:`TABLE1_READINGS`). A reading has 0 fitted parameters, except the friction
-       reading ``"fitted"``: one Coulomb level, fitted on PID evidence.
+       (:data:`TABLE1_READINGS`). A reading has 0 *continuous* fitted parameters, except the
+       friction reading ``"fitted"``: one Coulomb level, fitted on PID evidence. Choosing a
+       reading by the NPID claims is still a fit, a discrete one: the units of x~ are a coarse
+       grid over q0 (:func:`units_as_q0`), so choosing them on Figure 5 tunes q0.
     2. **Fit on PID only** (:func:`fit_friction`). The only PID number the paper prints is
        Table 2's m1 = 0 residual, 0.0154 rad (:data:`FIT_CLAIMS`); a scipy ``root_scalar``
        (Brent) finds the Coulomb torque whose PID residual equals it. The second PID statement,
@@ -14,10 +16,12 @@ The protocol
        5 grid must stay below the 10 V saturation (:data:`PID_CHECKS`). Neither involves m1,
        so x~'s units (:class:`~npid_lib.servo.controller.ControllerParams` ``x_scale``), which
        only enter Eqn (35), cannot be fitted at all: they are discrete hypotheses.
-    3. **Predict out of sample** (:func:`evaluate`): every NPID claim of :data:`NPID_CLAIMS`
-       (Table 2 at m1 = 1, 2, 5; Figure 5's largest and middle-band reductions; Figure 7's
-       peak ratio; Figure 6's m1 = 1 command), with nothing further adjusted, against the
-       issue's tolerances (Table 2 and Figure 7 within 25 %, Figure 5 within 2 dB).
+    3. **Score** (:func:`evaluate`): every NPID claim of :data:`NPID_CLAIMS` (Table 2 at m1 =
+       1, 2, 5; Figure 5's largest and middle-band reductions; Figure 7's peak ratio; Figure 6's
+       m1 = 1 command), with no continuous parameter further adjusted, against the issue's
+       tolerances (Table 2 and Figure 7 within 25 %, Figure 5 within 2 dB). Which of them the
+       winning readings were *selected on* and which are genuinely *predicted* (held out) is
+       :func:`~npid_lib.experiments.hypotheses.claim_status`.
 
 Each :class:`Model` (one reading per choice, plus the continuous settings the profile moves)
 turns into :class:`~npid_lib.servo.settings.RunSettings` through :func:`model_settings`, and every
@@ -37,6 +41,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import root_scalar
 
+from ..paper import published
 from ..servo.loop import simulate, simulate_batch
 from ..servo.metrics import residual
 from ..servo.plant import ServoParams
@@ -116,6 +121,18 @@ STATIC_RATIO_BOUNDS = (1.0, 2.0)
 #: Bracket of the fitted Coulomb torque, as multiples of Table 1's 0.015 N m [1] (beyond about 6x
 #: with stiction the PID sticks for whole periods and the residual is no longer monotonic).
 FRICTION_BRACKET = (0.25, 5.0)
+
+
+def units_as_q0() -> dict:
+    """Each units reading of x~ as the q0 it amounts to in SI units: name -> (smallest, largest) [1].
+
+    q1 of Eqn (35) is homogeneous of degree 1 in x~, so scaling x~ by c is the same as dividing
+    q0 by c: a uniform factor (degrees) is exactly q0 / c; per-sensor factors (volts, ADC
+    counts) give q0 / c_i along each component, and also change which component dominates
+    ||x~||. The readings are a coarse grid over the paper's q0 = 0.006.
+    """
+    q0 = published.Q0.value
+    return {r.name: (q0 / max(r.settings["x_scale"]), q0 / min(r.settings["x_scale"])) for r in READINGS["units"]}
 
 
 def reading(choice: str, name: str) -> Reading:
@@ -347,7 +364,9 @@ def outcome(model: Model) -> Outcome:
 
 
 def prediction_rows(result: Outcome) -> list[dict]:
-    """The NPID predictions of an outcome: claim, paper, predicted, error, error_unit, tolerance, met."""
+    """The NPID claims of an outcome: claim, paper, predicted (the model's value), error, error_unit,
+    tolerance, met (whether each was selected on or held out is
+    :func:`~npid_lib.experiments.hypotheses.claim_status`)."""
     return [dict(claim=c.key, paper=c.paper, predicted=result.values[c.key], error=c.error(result.values[c.key]),
                  error_unit=c.error_unit, tolerance=c.tolerance, met=c.met(result.values[c.key]), source=c.source)
             for c in NPID_CLAIMS]

@@ -1,8 +1,8 @@
 """The paper's Section 6 statements as numbers with tolerances: what the calibration fits and what it predicts.
 
 :data:`FIT_CLAIMS` are PID-only and may be fitted; :data:`PID_CHECKS` are PID-only bounds,
-never fitted; :data:`NPID_CLAIMS` are predicted out of sample
-(:mod:`npid_lib.experiments.calibration`). Printed values come from :mod:`npid_lib.paper.published`;
+never fitted; :data:`NPID_CLAIMS` are scored, never fitted continuously; some of them select the
+discrete readings, the others are predicted (:func:`~npid_lib.experiments.hypotheses.claim_status`). Printed values come from :mod:`npid_lib.paper.published`;
 the tolerances are the calibration's (Table 2 and Figure 7 within 25 %, Figure 5 within 2 dB).
 
 This module is numbers only; it draws nothing.
@@ -48,7 +48,7 @@ FIT_CLAIMS = (Claim("table2_m1_0", _T2[0.0], "relative", 0.25, _SRC_T2),)
 PID_CHECKS = (Claim("pid_peak_command_V", published.U_SATURATION_V.value, "relative", 0.0,
                     "Section 6: the PID 'remains within the actuator limits over the range of test motions'",
                     sense="below"),)
-#: The NPID claims, each predicted out of sample.
+#: The NPID claims: scored with no continuous parameter fitted (selected on or predicted, see above).
 NPID_CLAIMS = (
     *(Claim(f"table2_m1_{m:g}", _T2[m], "relative", 0.25, _SRC_T2) for m in (1.0, 2.0, 5.0)),
     Claim("figure5_max_reduction_db", published.FIGURE5_MAX_REDUCTION_DB.value, "dB", 2.0,

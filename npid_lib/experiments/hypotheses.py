@@ -3,7 +3,9 @@ what each meets and breaks, which readings work against each other, and the winn
 
 Built on :mod:`npid_lib.experiments.calibration` (the readings, the PID-only fit and the
 claims). Every row is one :class:`~npid_lib.experiments.calibration.Outcome`: a model fitted on
-PID evidence (0 or 1 parameter) and every claim simulated out of sample.
+PID evidence (0 or 1 parameter) and every claim simulated. Choosing the row by the claims is a
+fit too: :func:`held_out` and :func:`claim_status` say which claims chose the winner's readings
+("selected on") and which it predicts (held out), :func:`tie` shows the rows tied with it.
 
 Rows, in order
     * ``table1``: the simulator's defaults (no reading changed, nothing fitted);
@@ -13,8 +15,8 @@ Rows, in order
       friction fitted (the Table 2 reference and the q1 filter at their priors), of which the best
       are listed.
 
-The winner is the row meeting most claims with fewest fitted parameters (ties: the smallest
-sum of error over tolerance). Its uncertainty is :func:`profile`: what the PID evidence leaves
+The winner is the row meeting most claims with fewest fitted parameters (ties: fewer readings
+changed, then the smallest sum of |error| over tolerance; :func:`select`). Its uncertainty is :func:`profile`: what the PID evidence leaves
 free -- stiction between :data:`~npid_lib.experiments.calibration.STATIC_RATIO_BOUNDS`, the noise
 level, the Table 2 reference -- moved point by point with the friction refitted each time, and
 the band of every prediction across them.
@@ -86,13 +88,23 @@ class HypothesisTable:
         """How many distinct models the selection looked at (its look-elsewhere count)."""
         return len(self.outcomes)
 
-    def summary(self) -> list[dict]:
-        """One dict per row: name, kind, fitted_parameters, claims_met, claims_total, met, broken."""
+    def summary(self, every: bool = False) -> list[dict]:
+        """One dict per row: name, kind, fitted_parameters, claims_met, claims_total, met, broken,
+        coulomb_scale, error_over_tolerance (:func:`miss` over the claims tested).
+
+        ``every=True``: every model tried (:attr:`outcomes`), the listed rows first, then the
+        combinations not listed (kind ``"combination, not listed"``) in the order of the rule.
+        """
+        rows = list(self.rows)
+        if every:
+            listed = {o.model for _, o in rows}
+            rows += [("combination, not listed", o) for o in sorted(self.outcomes, key=Outcome.score)
+                     if o.model not in listed]
         return [dict(name=o.model.name, kind=kind, fitted_parameters=o.model.fitted_parameters,
                      claims_met=o.claims_met, claims_total=o.claims_total,
                      met=[k for k in o.tested if o.met(k)], broken=[k for k in o.tested if not o.met(k)],
-                     coulomb_scale=o.model.coulomb_scale)
-                for kind, o in self.rows]
+                     coulomb_scale=o.model.coulomb_scale, error_over_tolerance=miss(o, o.tested))
+                for kind, o in rows]
 
 
 def hypothesis_table() -> HypothesisTable:
@@ -170,37 +182,95 @@ def _never_together(outcomes: list) -> list[tuple]:
             if not any(o.met(a) and o.met(b) for o in outcomes)]
 
 
-#: Groups of NPID claims for the leave-one-group-out check of the selection (:func:`held_out`).
+#: Groups of NPID claims for the leave-one-group-out check of the selection (:func:`held_out`):
+#: one per printed result, so each group's status (:func:`claim_status`) is its own.
 CLAIM_GROUPS = {
     "table2": ("table2_m1_1", "table2_m1_2", "table2_m1_5"),
     "figure5": ("figure5_max_reduction_db", "figure5_mid_band_db_m1_1", "figure5_mid_band_db_m1_2",
                 "figure5_mid_band_db_m1_5"),
-    "figures6_7": ("figure7_peak_ratio_m1_5", "figure6_m1_1_command_ratio"),
+    "figure6": ("figure6_m1_1_command_ratio",),
+    "figure7": ("figure7_peak_ratio_m1_5",),
 }
+#: Claim statuses: fitted (the fit target), selected on (a reading was chosen by it), predicted
+#: (held out: the selection without it picks the same model).
+STATUSES = ("fitted", "selected_on", "predicted")
+
+
+def miss(o: Outcome, keys) -> float:
+    """Summed |error| / tolerance of ``o`` over the claims ``keys`` (0.25 for one-sided claims):
+    the last tie-break of :meth:`Outcome.score`."""
+    return sum(abs(CLAIMS[k].error(o.values[k])) / (CLAIMS[k].tolerance or 0.25) for k in keys)
+
+
+def select(outcomes: list, left_out=()) -> Outcome:
+    """The selection rule with the claims ``left_out`` unseen: most claims met among the others,
+    then fewer fitted parameters, fewer readings changed from the Table 1 model, and the smaller
+    summed |error| / tolerance (:func:`miss`). With nothing left out it is :meth:`Outcome.score`."""
+    def key(o):
+        used = [k for k in o.tested if k not in left_out]
+        return (-sum(o.met(k) for k in used), o.model.fitted_parameters, len(o.model.changed), miss(o, used))
+    return min(outcomes, key=key)
 
 
 def held_out(table: HypothesisTable) -> list[dict]:
     """Choosing a hypothesis by its claims is itself a fit: check it by leaving one group of claims out.
 
     For each group of :data:`CLAIM_GROUPS`, pick the row meeting most of the *other* claims
-    (ties as :meth:`Outcome.score`: fewer fitted parameters, fewer readings changed, smaller
-    error) and count how many of the held-out group it meets. A selection that only works on
-    the claims it was chosen on fails here.
+    (:func:`select`) and count how many of the held-out group it meets. A selection that only
+    works on the claims it was chosen on fails here.
 
     Returns
     -------
     list of dict
-        ``held_out`` (group), ``selected`` (model name), ``met``, ``total`` (held-out claims).
+        ``held_out`` (group), ``selected`` (model name), ``met``, ``total`` (held-out claims),
+        ``same_as_winner`` (the group did not take part in choosing the winner: its claims are
+        predicted) and ``decides`` (the winner's readings the selection without the group does
+        not hold: what the group selected).
     """
     rows = []
+    win = dict(table.winner.model.readings)
     for group, keys in CLAIM_GROUPS.items():
-        def key(o, keys=keys):
-            used = [k for k in o.tested if k not in keys]
-            miss = sum(abs(CLAIMS[k].error(o.values[k])) / (CLAIMS[k].tolerance or 0.25) for k in used)
-            return (-sum(o.met(k) for k in used), o.model.fitted_parameters, len(o.model.changed), miss)
-        best = min(table.outcomes, key=key)
-        rows.append(dict(held_out=group, selected=best.model.name, met=sum(best.met(k) for k in keys), total=len(keys)))
+        best = select(table.outcomes, keys)
+        got = dict(best.model.readings)
+        decides = [f"{c}={n}" for c, n in win.items() if got[c] != n and c != "friction"]
+        rows.append(dict(held_out=group, selected=best.model.name, met=sum(best.met(k) for k in keys),
+                         total=len(keys), same_as_winner=best.model == table.winner.model, decides=decides))
     return rows
+
+
+def claim_status(table: HypothesisTable) -> dict:
+    """Claim key -> status (:data:`STATUSES`) for the winner, from :func:`held_out`.
+
+    ``"fitted"``: a fit target of the winner; ``"selected_on"``: its group, left out, changes the
+    selected model (some reading was chosen on it); ``"predicted"``: left out, the same model is
+    selected, so the winner never depended on it.
+    """
+    out = {k: "fitted" for k in table.winner.fitted}
+    for row in held_out(table):
+        for k in CLAIM_GROUPS[row["held_out"]]:
+            out[k] = "predicted" if row["same_as_winner"] else "selected_on"
+    return out
+
+
+def tie(table: HypothesisTable) -> list[dict]:
+    """The rows that meet as many claims as the winner with as few fitted parameters, and how the
+    rule orders them: readings changed, then summed |error| / tolerance, in total and per group.
+
+    Returns
+    -------
+    list of dict, in the order of the rule
+        ``name``, ``claims_met``, ``claims_total``, ``readings_changed``, ``error_over_tolerance``
+        (the sum), ``by_group`` (group -> its part of the sum).
+    """
+    w = table.winner
+    tied = [o for o in table.outcomes if o.claims_met == w.claims_met
+            and o.model.fitted_parameters == w.model.fitted_parameters]
+    tied.sort(key=Outcome.score)
+    return [dict(name=o.model.name, claims_met=o.claims_met, claims_total=o.claims_total,
+                 readings_changed=len(o.model.changed), error_over_tolerance=miss(o, o.tested),
+                 by_group={**{g: miss(o, [k for k in keys if k in o.tested]) for g, keys in CLAIM_GROUPS.items()},
+                           "pid_check": miss(o, [c.key for c in PID_CHECKS])})
+            for o in tied]
 
 
 @dataclass

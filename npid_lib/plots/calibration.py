@@ -1,4 +1,5 @@
-"""Issue 12's calibration drawn: the PID-only fit, and every out-of-sample error against its tolerance.
+"""The calibration drawn (notebook 14): the PID-only fit, and every NPID claim's error against its tolerance,
+labelled "selected on" or "predicted" (held out).
 
 Numbers come from :mod:`npid_lib.experiments.calibration` and
 :mod:`npid_lib.experiments.calibration_report`; colours from :mod:`npid_lib.plots.style`.
@@ -34,7 +35,9 @@ def prediction_errors(rows_by_model: dict, ax=None) -> list:
     ``rows_by_model`` maps a label to the prediction rows of
     :func:`~npid_lib.experiments.calibration.prediction_rows` (optionally with ``band_low`` /
     ``band_high``). One-sided claims (tolerance 0) are scaled by 0.25 and met below 0; for the
-    others the shaded strip |error| <= tolerance is where a claim is met.
+    others the shaded strip |error| <= tolerance is where a claim is met. When the first model's
+    rows carry a ``status`` (:func:`~npid_lib.experiments.calibration_report.calibrate`), each
+    claim's label says whether the winner was selected on it or predicts it (held out).
 
     Returns the list of bar containers drawn, one per model.
     """
@@ -58,11 +61,15 @@ def prediction_errors(rows_by_model: dict, ax=None) -> list:
                                   np.clip(np.maximum(lo, hi) - err, 0, None)])
             drawn.append(ax.barh(y + (i - (len(rows_by_model) - 1) / 2) * h, err, h, xerr=xerr,
                                  color=colors[i % len(colors)], label=name, capsize=2))
-        rows0 = next(iter(rows_by_model.values()))
-        ax.set_yticks(y, [f"{lab} (met if < 0)" if r["tolerance"] == 0 else lab for lab, r in zip(labels, rows0)])
+        rows0 = next((r for r in rows_by_model.values() if all("status" in x for x in r)),
+                     next(iter(rows_by_model.values())))
+        status = {"selected_on": " [selected on]", "predicted": " [predicted]"}
+        ticks = [lab + (" (met if < 0)" if r["tolerance"] == 0 else "") + status.get(r.get("status"), "")
+                 for lab, r in zip(labels, rows0)]
+        ax.set_yticks(y, ticks)
         ax.invert_yaxis()
         ax.set_xlabel("error / tolerance (shaded: claim met)")
-        ax.set_title("Out-of-sample errors of the NPID claims")
+        ax.set_title("NPID claims: error / tolerance (selected on, or predicted: held out)")
         ax.legend(loc="lower left")
     return drawn
 

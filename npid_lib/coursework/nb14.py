@@ -1,70 +1,89 @@
-"""Exercises of notebook 14 (the calibration on PID evidence): answers computed by the calibration protocol."""
+"""Exercises of notebook 14 (the calibration on PID evidence): answers computed by the calibration protocol.
+
+None of the answers is printed in the notebook: each asks for another reading, another fit target
+or another selection than the ones the notebook shows.
+"""
 from __future__ import annotations
+
+import functools
+import math
+
+from scipy.optimize import root_scalar
 
 from ..experiments import calibration as cal
 from ..experiments import hypotheses as hy
 from ..paper import published
 from .feedback import Exercise
 
-#: Exercise 14.1: the reading of x~'s units whose SI-equivalent q0 is asked for.
-UNITS_READING = "degrees"
-#: Exercise 14.2: the model whose friction is fitted (the Table 1 model with only the friction fitted).
-FIT_READINGS = (("friction", "fitted"),)
-#: Exercise 14.3: the claim asked about, on the model of exercise 14.2.
-CLAIM_3 = "figure5_max_reduction_db"
-#: Exercise 14.4: the claim whose out-of-sample error is asked for, on the calibrated model.
+#: Exercise 14.1: x~ held in arc-minutes (and arc-min/s, arc-min s): the factor on every component.
+ARCMIN_PER_RAD = 60.0 * 180.0 / math.pi
+#: Exercise 14.2: the other fit target, Table 2's m1 = 1 row (an NPID number), on the calibrated readings.
+FIT_M1 = 1.0
+#: Exercise 14.3: the model and the claim whose simulated value is asked for.
+MODEL_3 = (("units", "degrees"), ("friction", "fitted"))
+CLAIM_3 = "figure5_mid_band_db_m1_2"
+#: Exercise 14.4: the runner-up of the tie (the same readings as the winner but x~ in degrees) and its claim.
+RUNNER_UP = (("units", "degrees"), ("friction", "fitted"), ("noise", "one_lsb"))
 CLAIM_4 = "table2_m1_5"
-#: Exercise 14.5: the group of claims left out of the selection.
-HELD_OUT_GROUP = "figure5"
+#: Exercise 14.5: the groups of claims left out of the selection together.
+LEFT_OUT_5 = ("table2", "figure7")
+#: Relative tolerance of answers computed from printed numbers (about 0.5 %).
+PRINTED_REL = 5e-3
 
 
 def si_equivalent_q0() -> float:
-    """q0 in SI units equivalent to the paper's q0 with x~ in degrees: q0 / (180 / pi) (Eqn 35 is homogeneous)."""
-    c = cal.reading("units", UNITS_READING).settings["x_scale"][0]
-    return published.Q0.value / c
+    """q0 in SI units equivalent to the paper's q0 with x~ in arc-minutes: q0 / (60 * 180 / pi) (Eqn 35 is
+    homogeneous of degree 1 in x~)."""
+    return published.Q0.value / ARCMIN_PER_RAD
 
 
-def fitted_scale() -> float:
-    """The friction scale (x Table 1) fitted to Table 2's PID row on the model of :data:`FIT_READINGS`."""
-    return cal.fit_friction(cal.Model(FIT_READINGS)).coulomb_scale
+@functools.lru_cache(maxsize=1)
+def scale_fitted_on_m1_1() -> float:
+    """The friction scale (x Table 1) at which Table 2's m1 = 1 residual of the calibrated readings equals
+    the paper's (Brent's root find over 1-5 x Table 1, as section 4 does for m1 = 0)."""
+    target = dict(zip(published.TABLE2_M1, published.TABLE2_RESIDUAL_RAD.value))[FIT_M1]
+
+    def f(s):
+        m = cal.Model(cal.CALIBRATED_READINGS, coulomb_scale=s)
+        return cal.table2_residuals(m, m1=(FIT_M1,))[0] - target
+
+    return float(root_scalar(f, bracket=(1.0, 5.0), method="brentq", xtol=1e-4).root)
 
 
-def claim_met_after_fit() -> str:
-    """"yes" when the friction-fitted Table 1 model meets :data:`CLAIM_3`, else "no"."""
-    return "yes" if cal.outcome(cal.Model(FIT_READINGS)).met(CLAIM_3) else "no"
+def value_3() -> float:
+    """:data:`CLAIM_3` simulated under :data:`MODEL_3` (friction fitted on the PID row) [dB]."""
+    return cal.outcome(cal.Model(MODEL_3)).values[CLAIM_3]
 
 
-def calibrated_error() -> float:
-    """The out-of-sample relative error of :data:`CLAIM_4` under the calibrated model [1]."""
-    rows = cal.prediction_rows(cal.outcome(cal.Model(cal.CALIBRATED_READINGS)))
+def runner_up_error() -> float:
+    """The relative error of :data:`CLAIM_4` under :data:`RUNNER_UP` [1]."""
+    rows = cal.prediction_rows(cal.outcome(cal.Model(RUNNER_UP)))
     return next(r["error"] for r in rows if r["claim"] == CLAIM_4)
 
 
-def held_out_survives() -> str:
-    """"yes" when the model selected without :data:`HELD_OUT_GROUP` meets at least half of that group."""
+def friction_when_left_out() -> str:
+    """The friction reading of the model selected with the groups :data:`LEFT_OUT_5` left out."""
     table = hy.hypothesis_table()  # cheap after calibrate(): the outcomes are cached
-    row = next(r for r in hy.held_out(table) if r["held_out"] == HELD_OUT_GROUP)
-    return "yes" if 2 * row["met"] >= row["total"] else "no"
+    keys = tuple(k for g in LEFT_OUT_5 for k in hy.CLAIM_GROUPS[g])
+    return hy.select(table.outcomes, keys).model["friction"]
 
 
 EXERCISES = (
-    Exercise("14.1", "number", si_equivalent_q0, rel=1e-6,
-             hint="q1 of Eqn (35) is homogeneous of degree 1 in x~: multiplying x~ by c multiplies q1 by c, "
-                  "so k1 is unchanged if q0 is multiplied by c too; how many degrees is one radian?"),
-    # the PID residual jumps by up to about 1 % as stick-slip events come and go, so roots found
+    Exercise("14.1", "number", si_equivalent_q0, rel=PRINTED_REL,
+             hint="section 3: multiplying x~ by c multiplies q1 by c, so k1 stays the same if q0 is multiplied "
+                  "by c too; how many arc-minutes is one radian?"),
+    # the residual jumps by up to about 1 % as stick-slip events come and go, so roots found
     # another way differ by that much
-    Exercise("14.2", "number", fitted_scale, rel=1.5e-2,
-             hint="solve cal.pid_residual(cal.Model((('friction', 'fitted'),), coulomb_scale=s)) = "
-                  "paper.TABLE2_RESIDUAL_RAD.value[0] for s with scipy.optimize.root_scalar "
-                  "(method='brentq') on a bracket where the difference changes sign (section 3)."),
-    Exercise("14.3", "choice", claim_met_after_fit, choices=("yes", "no"),
-             hint="cal.outcome(cal.Model((('friction', 'fitted'),))) fits and evaluates the model; its "
-                  "met('figure5_max_reduction_db') says whether the claim is within 2 dB."),
-    Exercise("14.4", "number", calibrated_error, rel=1e-6,
-             hint="cal.prediction_rows(cal.outcome(cal.Model(cal.CALIBRATED_READINGS))) lists every NPID "
-                  "claim with its error; take the row of 'table2_m1_5' (a relative error: negative when "
-                  "the prediction is below the paper's)."),
-    Exercise("14.5", "choice", held_out_survives, choices=("yes", "no"),
-             hint="hy.held_out(hy.hypothesis_table()) lists, for each group of claims left out, the model "
-                  "selected on the others and how many of the held-out claims it meets."),
+    Exercise("14.2", "number", scale_fitted_on_m1_1, rel=1.5e-2,
+             hint="section 4 fits the PID row with a root find; do the same for another row of Table 2, with "
+                  "the calibrated readings held fixed (cal.table2_residuals takes the m1 values to run)."),
+    Exercise("14.3", "number", value_3, rel=PRINTED_REL,
+             hint="every row of section 5 is an outcome of a model; an outcome keeps each claim's simulated "
+                  "value, not only its verdict (the middle band is in dB, not a ratio)."),
+    Exercise("14.4", "number", runner_up_error, rel=PRINTED_REL,
+             hint="the runner-up is the second row of the tie in section 5; its Table 2 error is computed the "
+                  "way the winner's is (a relative error, negative when the model is below the paper)."),
+    Exercise("14.5", "choice", friction_when_left_out, choices=tuple(r.name for r in cal.READINGS["friction"]),
+             hint="section 6 leaves one group out at a time; the selection rule takes any claims to leave out. "
+                  "Remember what the rule prefers when rows meet as many claims."),
 )

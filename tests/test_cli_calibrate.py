@@ -28,8 +28,10 @@ def test_json_has_the_keys_of_issue_12(printed):
     claims = {p["claim"] for p in printed["predictions"]}
     assert {"table2_m1_1", "table2_m1_2", "table2_m1_5", "figure5_max_reduction_db"} <= claims
     for p in printed["predictions"]:
-        assert {"claim", "paper", "predicted", "error", "error_unit"} <= set(p)
+        assert {"claim", "paper", "predicted", "error", "error_unit", "status"} <= set(p)
         assert p["error_unit"] in ("relative", "dB")
+        assert p["status"] in ("predicted", "selected_on")
+    assert {"fitted", "selected", "selected_count"} <= set(printed["knobs"])
     for h in printed["hypotheses"]:
         assert {"name", "fitted_parameters", "claims_met", "claims_total"} <= set(h)
         assert isinstance(h["claims_met"], int) and isinstance(h["claims_total"], int)
@@ -45,7 +47,7 @@ def test_text_report():
     p = _run()
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("winner: ")
-    assert "out-of-sample predictions" in p.stdout and "hypothesis table:" in p.stdout
+    assert "NPID claims: selected on" in p.stdout and "hypothesis table (" in p.stdout
 
 
 @pytest.mark.parametrize("argv", [["--bogus"], ["--json", "extra"], ["--json=1"]])

@@ -84,7 +84,7 @@ def test_report_keys_and_errors(report):
         assert p["band_low"] <= p["predicted"] * (1 + 1e-9) and p["band_high"] >= p["predicted"] * (1 - 1e-9)
     assert report["predictions"][0]["paper"] == published.TABLE2_RESIDUAL_RAD.value[1]
     lines = report_lines(report)
-    assert lines[0].startswith("winner: ") and any("hypothesis table" in line for line in lines)
+    assert lines[0].startswith("winner: ") and any(line.startswith("hypothesis table") for line in lines)
 
 
 def test_hypothesis_counts_knobs_against_claims(report):
@@ -166,3 +166,51 @@ def test_measured_error_reading_is_the_residual_of_what_the_potentiometer_saw():
     true = cal.table2_residuals(cal.Model((("noise", "one_lsb"),)), m1=(0.0, 5.0))
     b = simulate_batch(m1=(0.0, 5.0), freq=(cal.TABLE2_FREQ_RAD_S,), settings=s)
     assert true == [float(v) for v in b.residual_rad[:, 0, 0]]
+
+
+def test_each_npid_claim_is_labelled_selected_on_or_predicted(report):
+    # a claim is predicted only if leaving its group out of the selection picks the same model
+    checks = {h["held_out"]: h for h in report["held_out"]}
+    for p in report["predictions"]:
+        assert p["status"] in ("predicted", "selected_on")
+        group = next(g for g, keys in hy.CLAIM_GROUPS.items() if p["claim"] in keys)
+        assert (p["status"] == "predicted") == checks[group]["same_as_winner"]
+    assert all(t["status"] == "fitted" for t in report["fit_targets"])
+    status = {p["claim"]: p["status"] for p in report["predictions"]}
+    # what notebook 14 says: the units are chosen on Figure 5, the noise on Figure 7, Table 2 is held out
+    assert {status[k] for k in hy.CLAIM_GROUPS["figure5"]} == {"selected_on"}
+    assert status["figure7_peak_ratio_m1_5"] == "selected_on"
+    assert {status[k] for k in hy.CLAIM_GROUPS["table2"]} == {"predicted"}
+    sel = report["knobs"]["selected"]
+    assert "figure5" in sel["units=adc_counts"]["on"] and "figure7" in sel["noise=one_lsb"]["on"]
+    assert report["knobs"]["selected_count"] == sum(not v["table1_prior"] for v in sel.values())
+
+
+def test_the_tie_and_its_rule(report):
+    tied = report["tie"]["rows"]
+    assert tied[0]["name"] == report["model"] and len(tied) >= 2
+    for t in tied:
+        assert t["claims_met"] == tied[0]["claims_met"]
+        assert t["error_over_tolerance"] == pytest.approx(sum(t["by_group"].values()))
+    keys = [(t["readings_changed"], t["error_over_tolerance"]) for t in tied]
+    assert keys == sorted(keys)
+    every = report["hypotheses_every"]
+    assert len(every) == report["hypotheses_tried"] and every[:len(report["hypotheses"])] == report["hypotheses"]
+
+
+def test_units_are_a_grid_over_q0():
+    q = cal.units_as_q0()
+    assert q["rad"] == (0.006, 0.006)
+    assert q["degrees"][0] == pytest.approx(0.006 * math.pi / 180)
+    assert q["adc_counts"][0] == pytest.approx(0.006 * cal._SERVO.pot_lsb)
+
+
+def test_report_lines_are_never_over_the_width(report):
+    from npid_lib.experiments.calibration_report import WIDTH
+
+    lines = report_lines(report)
+    assert max(len(line) for line in lines) <= WIDTH
+    text = "\n".join(lines)
+    for h in report["hypotheses"]:  # every broken claim is printed, none cut off
+        assert h["name"] in text
+    assert "selected on" in text and "predicted" in text and "tie:" in text

@@ -274,3 +274,14 @@ def test_numerical_refusals_are_a_value_error_subclass():
         _design(Q_L=np.eye(3) * 1e308)
     d = _design(C=[0.0, 1e-9, 0.0])  # a small C is not "all zeros"
     assert d.cpb > 0
+
+
+@pytest.mark.parametrize("argv, flag", [
+    (["robustness", "--sample", "200"], "--sample"),    # an abbreviation of --samples
+    (["simulate", "--ampl", "0.2"], "--ampl"),          # an abbreviation of --amplitude
+])
+def test_abbreviated_flags_are_refused(argv, flag, capsys):
+    """allow_abbrev=False on the parser and every sub-parser: a prefix of a flag is not that flag."""
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    assert_one_line(rc, out, err, argv[0], ["unrecognized arguments", flag])

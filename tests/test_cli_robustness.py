@@ -30,19 +30,27 @@ def test_json_has_the_issue_keys_and_the_library_numbers(one_worker):
     assert one_worker.returncode == 0, one_worker.stderr
     r = json.loads(one_worker.stdout)
     for key in ("samples", "distribution", "nominal_certified_fraction", "nominal_vertices_certified", "vertices",
-                "robust_design", "nominal_design", "monte_carlo"):
+                "robust_design", "robust_design_closest", "nominal_design", "monte_carlo"):
         assert key in r
     assert r["samples"] == 40 and r["distribution"] == "uniform"
     plants = mc.sample_plants(40, 3, "uniform")
     assert r["nominal_certified_fraction"] == mc.certified_fraction(paper_design().P, plants)
     assert r["nominal_vertices_certified"] == 1
     assert r["vertices"] == robust.TABLE1_BOX.vertices().tolist()
-    for name in ("robust_design", "nominal_design"):
-        assert {"P", "certifies_box", "high_gain_fraction", "cpb", "time_to_arrive_s"} <= set(r[name])
-    assert r["robust_design"]["certifies_box"] is True and r["nominal_design"]["certifies_box"] is False
-    P = np.array(r["robust_design"]["P"])
-    assert min(np.linalg.eigvalsh(-(A.T @ P + P @ A)).min()
-               for A in robust.closed_loop_matrix(*robust.TABLE1_BOX.vertices().T)) > 0.99
+    assert r["box"] == {"a0": [2.21, 2.51], "b0": [5.59, 6.19]}  # rounded, not 6.1899999999999995
+    for name in ("robust_design", "robust_design_closest", "nominal_design"):
+        assert {"P", "certifies_box", "high_gain_fraction", "cpb", "cpb_cosine", "time_to_arrive_s"} <= set(r[name])
+    assert r["nominal_design"]["certifies_box"] is False
+    # robust_design is the max-share design, robust_design_closest the Frobenius-closest one
+    assert r["robust_design"]["objective"] == "max_share" and r["robust_design_closest"]["objective"] == "nominal"
+    assert r["robust_design"]["high_gain_fraction"] >= r["robust_design_closest"]["high_gain_fraction"]
+    assert r["robust_design"]["high_gain_fraction"] == pytest.approx(robust.high_gain_share(r["robust_design"]["P"]),
+                                                                     abs=1e-9)
+    for name in ("robust_design", "robust_design_closest"):
+        assert r[name]["certifies_box"] is True
+        P = np.array(r[name]["P"])
+        assert min(np.linalg.eigvalsh(-(A.T @ P + P @ A)).min()
+                   for A in robust.closed_loop_matrix(*robust.TABLE1_BOX.vertices().T)) > 0.99
     m = r["monte_carlo"]
     assert m["m1"] == [0.0, 1.0, 2.0, 5.0] and m["quantiles"] == [0.05, 0.5, 0.95]
     assert np.array(m["rms_error_rad"]).shape == (4, 3)
@@ -64,6 +72,7 @@ def test_text_output():
     assert "Paper's P proves Theorem 1 for" in out and "at 1 of the box's 4 vertices" in out
     assert "certifies the box True" in out
     assert "high-gain share of state space" in out and "C P B" in out and "time-to-arrive line [s]" in out
+    assert "max-share" in out and "closest" in out and "scale-free" in out
     assert out.count("\n") > 15 and "{" not in out
 
 

@@ -35,7 +35,15 @@ class UsageError(ValueError):
 
 
 class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are a single line on stderr and exit status 2."""
+    """An ArgumentParser whose errors are a single line on stderr and exit status 2.
+
+    Abbreviated long options are refused (``allow_abbrev=False``) by this parser and by every
+    sub-parser (they are made with ``parser_class=_Parser``): inputs are strict.
+    """
+
+    def __init__(self, *args, **kwargs):
+        kwargs["allow_abbrev"] = False
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str):  # noqa: D401 - argparse API
         raise UsageError(message)
@@ -45,6 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="python -m npid_lib",
         description="NPID control after Armstrong, Neevel & Kusik (ICRA 1999).",
+        allow_abbrev=False,  # inputs are strict: "--sample" is not "--samples"
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True

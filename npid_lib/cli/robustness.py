@@ -58,7 +58,8 @@ def _design_entry(design, cost, fig5, box, with_P: bool = True) -> dict:
     entry = {"P": design.P.tolist()} if with_P else {}
     entry.update(certifies_box=robust.vertex_check(design.P, box, design.K0).certifies_box,
                  box_margin=cost.box_margin, certified_box_scale=robust.certified_scale(design.P, box, design.K0),
-                 high_gain_fraction=cost.high_gain_fraction, cpb=cost.cpb, time_to_arrive_s=cost.time_to_arrive_s,
+                 high_gain_fraction=cost.high_gain_fraction, cpb=cost.cpb, cpb_cosine=cost.cpb_cosine,
+                 time_to_arrive_s=cost.time_to_arrive_s,
                  figure5_m1=fig5.m1, figure5_rms_error_rad=fig5.rms_error_rad.tolist())
     return entry
 
@@ -74,8 +75,9 @@ def report(samples: int, seed: int, distribution: str, workers: int = 1) -> dict
     nominal = paper_design()
     plants = mc.sample_plants(samples, seed, distribution, box)
     check = robust.vertex_check(nominal.P, box)
-    lmi = robust.robust_lmi(box)
-    fig5_nominal, fig5_robust = figure5_cost(nominal), figure5_cost(lmi.design)
+    lmi = robust.robust_max_share(box)
+    closest = robust.robust_lmi(box)
+    fig5_nominal, fig5_robust, fig5_closest = figure5_cost(nominal), figure5_cost(lmi.design), figure5_cost(closest.design)
     if workers > 1:
         with mc.process_pool(workers) as pool:
             sim = mc.simulate_plants(plants, executor=pool)
@@ -85,15 +87,22 @@ def report(samples: int, seed: int, distribution: str, workers: int = 1) -> dict
         "samples": samples,
         "seed": seed,
         "distribution": distribution,
-        "box": {"a0": [box.a0 - box.da0, box.a0 + box.da0], "b0": [box.b0 - box.db0, box.b0 + box.db0]},
+        "box": {"a0": [round(box.a0 - box.da0, 12), round(box.a0 + box.da0, 12)],
+                "b0": [round(box.b0 - box.db0, 12), round(box.b0 + box.db0, 12)]},
         "plants_in_box_fraction": float(plants.in_box.mean()),
         "nominal_certified_fraction": mc.certified_fraction(nominal.P, plants),
         "robust_certified_fraction": mc.certified_fraction(lmi.P, plants),
+        "robust_closest_certified_fraction": mc.certified_fraction(closest.P, plants),
         "nominal_vertices_certified": check.certified_count,
         "vertices": check.vertices.tolist(),
         "nominal_vertex_min_eigenvalues": check.min_eigenvalues.tolist(),
         "robust_design": dict(_design_entry(lmi.design, robust.design_cost(lmi.design, box), fig5_robust, box),
-                              solver=lmi.solver, status=lmi.status, objective=lmi.objective, margin=lmi.margin),
+                              solver=lmi.solver, status=lmi.status, objective=lmi.objective, margin=lmi.margin,
+                              share_bound=lmi.share_bound),
+        "robust_design_closest": dict(_design_entry(closest.design, robust.design_cost(closest.design, box),
+                                                    fig5_closest, box),
+                                      solver=closest.solver, status=closest.status, objective=closest.objective,
+                                      margin=closest.margin),
         "nominal_design": _design_entry(nominal, robust.design_cost(nominal, box), fig5_nominal, box),
         "figure5_frequency_rad_s": fig5_nominal.frequency_rad_s.tolist(),
         "monte_carlo": {
@@ -109,7 +118,7 @@ def report(samples: int, seed: int, distribution: str, workers: int = 1) -> dict
 
 
 def _text(r: dict) -> list[str]:
-    nd, rd, m = r["nominal_design"], r["robust_design"], r["monte_carlo"]
+    nd, rd, cd, m = r["nominal_design"], r["robust_design"], r["robust_design_closest"], r["monte_carlo"]
     box = r["box"]
     lines = [
         f"Plants: {r['samples']} drawn ({r['distribution']}, seed {r['seed']}) from a0 in "
@@ -122,21 +131,25 @@ def _text(r: dict) -> list[str]:
     ]
     for v, e in zip(r["vertices"], r["nominal_vertex_min_eigenvalues"]):
         lines.append(f"  [{v[0]:.2f}, {v[1]:.2f}]           {e:+.4f}")
-    lines += [
-        f"Robust P (vertex LMI, {rd['solver']} {rd['status']}, Q_L(v) >= {rd['margin']:g} I, closest to the "
-        f"paper's): certifies the box {rd['certifies_box']} (lambda_min {rd['box_margin']:.4f}), "
-        f"{100 * r['robust_certified_fraction']:.1f} % of the plants, box scale {rd['certified_box_scale']:.3f}",
-        "  P = [" + "; ".join(" ".join(f"{x:.6g}" for x in row) for row in rd["P"]) + "]",
-        f"{'cost':<36s}{'paper':>12s}{'robust':>12s}",
-        f"{'high-gain share of state space':<36s}{nd['high_gain_fraction']:>12.4f}{rd['high_gain_fraction']:>12.4f}",
-        f"{'C P B':<36s}{nd['cpb']:>12.4f}{rd['cpb']:>12.4f}",
-        f"{'time-to-arrive line [s]':<36s}{nd['time_to_arrive_s']:>12.4f}{rd['time_to_arrive_s']:>12.4f}",
-    ]
+    for name, d, frac in (("max-share", rd, r["robust_certified_fraction"]),
+                          ("closest", cd, r["robust_closest_certified_fraction"])):
+        what = ("largest high-gain share, supremum " + f"{d['share_bound']:.4f}" if name == "max-share"
+                else "closest to the paper's P in the Frobenius norm")
+        lines += [f"Robust P, {name} (vertex LMI, {d['solver']} {d['status']}, Q_L(v) >= {d['margin']:g} I, "
+                  f"{what}): certifies the box {d['certifies_box']} (lambda_min {d['box_margin']:.4f}), "
+                  f"{100 * frac:.1f} % of the plants, box scale {d['certified_box_scale']:.3f}",
+                  "  P = [" + "; ".join(" ".join(f"{x:.6g}" for x in row) for row in d["P"]) + "]"]
+    cols = ((nd, "paper"), (rd, "max-share"), (cd, "closest"))
+    lines.append(f"{'cost':<36s}" + "".join(f"{n:>12s}" for _, n in cols))
+    for label, key, fmt in (("high-gain share of state space", "high_gain_fraction", ".4f"),
+                            ("C P B (scales with P)", "cpb", ".4g"),
+                            ("C P B / (|P B| |C|) (scale-free)", "cpb_cosine", ".4f"),
+                            ("time-to-arrive line [s]", "time_to_arrive_s", ".4f")):
+        lines.append(f"{label:<36s}" + "".join(f"{d[key]:>12{fmt}}" for d, _ in cols))
     for i, w in enumerate(r["figure5_frequency_rad_s"]):
         if w in (1.0, 5.0, 10.0, 15.0):
             label = f"Fig. 5 error, m1 {nd['figure5_m1']:g}, {w:g} rad/s [mrad]"
-            lines.append(f"{label:<36s}{1e3 * nd['figure5_rms_error_rad'][i]:>12.3f}"
-                         f"{1e3 * rd['figure5_rms_error_rad'][i]:>12.3f}")
+            lines.append(f"{label:<36s}" + "".join(f"{1e3 * d['figure5_rms_error_rad'][i]:>12.3f}" for d, _ in cols))
     q = " / ".join(f"{100 * p:g} %" for p in m["quantiles"])
     lines.append(f"Monte Carlo at {m['freq_rad_s']:g} rad/s, {m['amplitude_rad']:g} rad, paper's NPID "
                  f"(quantiles {q}):")

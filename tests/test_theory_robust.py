@@ -21,6 +21,16 @@ from npid_lib.theory.design import NPIDDesign, paper_design
 ROBUST_P_PRINTED = np.array([[0.0157969, 0.063264, 0.05821],
                              [0.063264, 8.18748, 19.6578],
                              [0.05821, 19.6578, 61.1018]])
+#: The max-share robust P as the command and the notebook print it (6 significant figures).
+MAX_SHARE_P_PRINTED = np.array([[0.191099, 5.66054, 0.106194],
+                                [5.66054, 225.277, 260.664],
+                                [0.106194, 260.664, 7780.97]])
+
+
+def _share(P) -> float:
+    """1 - angle(P B, K1') / pi from srv02b's B and K1 (not robust.high_gain_share)."""
+    u, v = (P @ srv02b.state_matrices()[1]).ravel(), srv02b.K1
+    return float(1 - np.arccos(u @ v / np.linalg.norm(u) / np.linalg.norm(v)) / np.pi)
 
 
 def _table1_vertices() -> list[tuple[float, float]]:
@@ -167,9 +177,87 @@ def test_closest_and_smallest_robust_P_nearly_agree_and_SCS_agrees(lmi):
     assert robust.robust_lmi(solver="SCS", objective="trace").P == pytest.approx(trace.P, rel=2e-2)
 
 
-def test_margin_only_scales_P(lmi):
+def test_margin_only_scales_P_when_the_target_scales_with_it(lmi):
     twice = robust.robust_lmi(margin=2.0)
     assert twice.P == pytest.approx(2.0 * lmi.P, rel=1e-4)  # to the interior-point tolerance
+
+
+def test_closest_design_depends_on_margin_against_a_fixed_target(lmi):
+    half = robust.robust_lmi(margin=0.5, target_scale=1.0)  # ||P - P_paper|| with Q_L(v) >= 0.5 I
+    assert half.certifies_box
+    assert _share(half.P) > _share(lmi.P) + 0.03  # 0.81 against 0.76: the "cost" moves with mu
+
+
+# ----------------------------------------------------------------------------- max-share design
+@pytest.fixture(scope="module")
+def max_share():
+    return robust.robust_max_share()
+
+
+def test_max_share_P_certifies_every_vertex_without_the_solver(max_share):
+    assert min(_certifies_every_vertex(max_share.P)) >= 1.0 - 1e-6
+    assert min(_certifies_every_vertex(MAX_SHARE_P_PRINTED)) > 0.99
+    assert max_share.P == pytest.approx(MAX_SHARE_P_PRINTED, rel=1e-5)
+    assert max_share.objective == "max_share" and max_share.certifies_box
+
+
+def test_max_share_share_recomputed_and_above_the_closest_and_the_paper(max_share, lmi):
+    share = _share(max_share.P)
+    assert robust.design_cost(max_share.design).high_gain_fraction == pytest.approx(share, rel=1e-12)
+    assert robust.high_gain_share(max_share.P) == pytest.approx(share, rel=1e-12)
+    assert share >= _share(lmi.P) and share > _share(paper_design().P)
+    # the design backs off MAX_SHARE_BACKOFF from the bisection's supremum
+    assert max_share.share_bound - share == pytest.approx(robust.MAX_SHARE_BACKOFF, abs=1e-6)
+
+
+def test_max_share_is_homogeneous_in_the_margin(max_share):
+    twice = robust.robust_max_share(margin=2.0)
+    assert twice.P == pytest.approx(2.0 * max_share.P, rel=1e-2)
+    assert _share(twice.P) == pytest.approx(_share(max_share.P), abs=1e-5)  # the bisection tolerance
+
+
+def test_no_P_beyond_the_share_bound_on_a_random_search(max_share):
+    """A weak independent check of the supremum: perturbations of the design never beat it while
+    still certifying the box (the bisection's own infeasibility certificates are the solver's)."""
+    rng = np.random.default_rng(0)
+    P0 = max_share.P
+    for _ in range(2000):
+        E = rng.normal(size=(3, 3)) * 0.02
+        P = P0 * (1 + 0.5 * (E + E.T))
+        if np.linalg.eigvalsh(P).min() > 0 and min(_certifies_every_vertex(P)) > 0:
+            assert _share(P) <= max_share.share_bound + 1e-6
+
+
+def test_scale_free_cpb_is_the_cosine_of_PB_and_C(max_share, lmi):
+    A, B, C = srv02b.state_matrices()
+    for design in (paper_design(), lmi.design, max_share.design):
+        u = (design.P @ B).ravel()
+        cos = (C @ design.P @ B).item() / (np.linalg.norm(u) * np.linalg.norm(C))
+        assert robust.design_cost(design).cpb_cosine == pytest.approx(cos, rel=1e-12)
+    # K1 is along C here, so the cosine is cos(pi (1 - share))
+    for design in (paper_design(), max_share.design):
+        c = robust.design_cost(design)
+        assert c.cpb_cosine == pytest.approx(np.cos(np.pi * (1 - c.high_gain_fraction)), rel=1e-9)
+
+
+def test_lmi_feasibility_ends_between_9_and_10_with_hurwitz_corners():
+    rho = robust.lmi_feasible_scale()
+    assert 9.0 < rho < 10.0
+    robust.robust_lmi(robust.TABLE1_BOX.scaled(9.0))
+    with pytest.raises(robust.InfeasibleLMIError):
+        robust.robust_lmi(robust.TABLE1_BOX.scaled(10.0))
+    for a0, b0 in robust.TABLE1_BOX.scaled(10.0).vertices():  # each corner alone is stable
+        A, B, _ = srv02b.state_matrices(a0, a0 * b0)
+        assert np.linalg.eigvals(A - B @ srv02b.K0_PRINTED.reshape(1, -1)).real.max() < 0
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(backoff=0.0), "backoff"), (dict(backoff=0.6), "backoff"), (dict(solver="MOSEK"), "solver"),
+    (dict(margin=-1.0), "margin"), (dict(box="table 1"), "box"), (dict(angle_tol=0.0), "angle_tol"),
+])
+def test_bad_max_share_arguments_are_named(kw, name):
+    with pytest.raises(ValueError, match=f"^{name}:"):
+        robust.robust_max_share(**kw)
 
 
 def test_robust_P_costs_high_gain_share_and_moves_cpb_and_the_line(lmi):
@@ -201,7 +289,7 @@ def test_a_box_too_wide_for_one_P_is_refused():
 
 @pytest.mark.parametrize("kw, name", [
     (dict(objective="volume"), "objective"), (dict(solver="MOSEK"), "solver"), (dict(margin=0.0), "margin"),
-    (dict(box=(2.36, 0.15)), "box"),
+    (dict(box=(2.36, 0.15)), "box"), (dict(target_scale=0.0), "target_scale"),
 ])
 def test_bad_lmi_arguments_are_named(kw, name):
     with pytest.raises(ValueError, match=f"^{name}:"):

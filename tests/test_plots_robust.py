@@ -56,3 +56,29 @@ def test_quantile_spread_draws_one_histogram_per_m1_and_skips_the_pid_reduction(
     assert labels0 == ["$m_1$ = 0", "$m_1$ = 5"] and labels1 == ["$m_1$ = 5"]
     lo, hi = axes[1].get_xlim()
     assert lo > 0.5  # the PID's 0 dB is not on the axis
+
+
+def test_certified_plants_legend_names_the_edge_and_sits_outside_the_axes():
+    samples = mc.sample_plants(200, seed=0, distribution="uniform")
+    fig, ax = plt.subplots()
+    arts = pr.certified_plants(paper_design().P, samples, ax=ax)
+    legend = ax.get_legend()
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert r"$\lambda_{\min}(Q_L) = 0$" in labels and "Table 1's 90 % box" in labels
+    edge = next(h for h, t in zip(legend.legend_handles, labels) if t.startswith(r"$\lambda"))
+    assert same_color(edge.get_color(), pr.CERTIFIED_EDGE_COLOR)
+    assert not same_color(pr.CERTIFIED_EDGE_COLOR, style.INK)  # distinguishable from the box
+    assert legend.get_bbox_to_anchor().y1 < ax.get_window_extent().y0 + 1  # below the axes: no vertex covered
+    box_line = next(a for a in arts if isinstance(a, matplotlib.lines.Line2D))
+    assert box_line.get_zorder() > arts[0].get_zorder()  # drawn above the points (the uniform panel)
+    assert pr.CERTIFIED_EDGE_COLOR in style.PALETTE.values()
+
+
+def test_the_box_lies_inside_the_axes_with_a_margin():
+    samples = mc.sample_plants(300, seed=0, distribution="uniform")  # points fill the box
+    fig, ax = plt.subplots()
+    pr.certified_plants(paper_design().P, samples, ax=ax)
+    box = samples.box
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x0 < box.a0 - box.da0 - 0.01 and x1 > box.a0 + box.da0 + 0.01
+    assert y0 < box.b0 - box.db0 - 0.01 and y1 > box.b0 + box.db0 + 0.01

@@ -2,15 +2,24 @@
 Monte Carlo spread of a metric per m1.
 
 Colours from :mod:`npid_lib.plots.style`: certified plants in the NPID colour, the others in the
-PID grey, the box, its vertices and the lambda_min(Q_L) = 0 boundary in ink (what a result is
-measured against), the per-m1 series in the m1 colours.
+PID grey, the box and its vertices in ink (what a result is measured against) drawn above the
+points, the lambda_min(Q_L) = 0 boundary dashed in the time-to-arrive red (the palette's colour
+for a boundary line derived from P), the per-m1 series in the m1 colours. The legend sits below
+the axes, where it covers no vertex.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..theory import robust
-from .style import BOUNDARY_COLOR, INK, NPID_COLOR, PID_COLOR, m1_color, new_axes
+from matplotlib.lines import Line2D
+
+from .style import INK, NPID_COLOR, PID_COLOR, TIME_TO_ARRIVE_COLOR, m1_color, new_axes
+
+#: Colour of the lambda_min(Q_L) = 0 curve (a boundary derived from P, like the time-to-arrive line).
+CERTIFIED_EDGE_COLOR = TIME_TO_ARRIVE_COLOR
+#: Margin around the plotted points and box, as a fraction of their span [1].
+AXIS_PAD = 0.06
 
 
 def certified_plants(P, samples, ax=None, title: str | None = None, grid: int = 161) -> list:
@@ -34,23 +43,34 @@ def certified_plants(P, samples, ax=None, title: str | None = None, grid: int = 
     ax = new_axes(ax)
     box = samples.box
     ok = robust.certified(P, samples.a0, samples.b0)
-    arts = [ax.scatter(samples.a0[ok], samples.b0[ok], s=6, color=NPID_COLOR, label="certified"),
-            ax.scatter(samples.a0[~ok], samples.b0[~ok], s=6, color=PID_COLOR, label="not certified")]
+    arts = [ax.scatter(samples.a0[ok], samples.b0[ok], s=6, color=NPID_COLOR, label="certified", zorder=2),
+            ax.scatter(samples.a0[~ok], samples.b0[~ok], s=6, color=PID_COLOR, label="not certified", zorder=2)]
     lo_a, hi_a = min(samples.a0.min(), box.a0 - box.da0), max(samples.a0.max(), box.a0 + box.da0)
     lo_b, hi_b = min(samples.b0.min(), box.b0 - box.db0), max(samples.b0.max(), box.b0 + box.db0)
+    # a margin of AXIS_PAD around points and box, so that a box filling the samples' range stays visible
+    pad_a, pad_b = AXIS_PAD * (hi_a - lo_a), AXIS_PAD * (hi_b - lo_b)
+    lo_a, hi_a, lo_b, hi_b = lo_a - pad_a, hi_a + pad_a, lo_b - pad_b, hi_b + pad_b
     a, b = np.meshgrid(np.linspace(lo_a, hi_a, grid), np.linspace(lo_b, hi_b, grid))
     margin = robust.lyapunov_margin(P, a, b)
-    if margin.min() < 0 < margin.max():
-        arts.append(ax.contour(a, b, margin, levels=[0.0], colors=BOUNDARY_COLOR, linewidths=1.2))
+    edge = margin.min() < 0 < margin.max()
+    if edge:
+        arts.append(ax.contour(a, b, margin, levels=[0.0], colors=CERTIFIED_EDGE_COLOR, linewidths=1.6,
+                               linestyles="--", zorder=3))
     v = box.vertices()
     corners = v[[0, 1, 3, 2, 0]]
-    arts += ax.plot(corners[:, 0], corners[:, 1], color=INK, linewidth=1.0, label="Table 1's 90 % box")
-    arts.append(ax.scatter(v[:, 0], v[:, 1], s=40, marker="s", color=INK, label="vertices", zorder=3))
+    arts += ax.plot(corners[:, 0], corners[:, 1], color=INK, linewidth=1.6, label="Table 1's 90 % box", zorder=4)
+    arts.append(ax.scatter(v[:, 0], v[:, 1], s=40, marker="s", color=INK, label="vertices", zorder=5))
+    handles = [arts[0], arts[1], arts[-2], arts[-1]]
+    if edge:  # a contour set has no legend handle of its own: a proxy line in its style
+        handles.append(Line2D([], [], color=CERTIFIED_EDGE_COLOR, linewidth=1.6, linestyle="--",
+                              label=r"$\lambda_{\min}(Q_L) = 0$"))
+    ax.set_xlim(lo_a, hi_a)
+    ax.set_ylim(lo_b, hi_b)
     ax.set_xlabel("$a_0$ [1/s]")
     ax.set_ylabel("$b_0$ [rad/(V s)]")
     if title:
         ax.set_title(title)
-    ax.legend(loc="upper right")
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, fontsize="small")
     return arts
 
 

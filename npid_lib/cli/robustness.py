@@ -77,7 +77,8 @@ def report(samples: int, seed: int, distribution: str, workers: int = 1) -> dict
     check = robust.vertex_check(nominal.P, box)
     lmi = robust.robust_max_share(box)
     closest = robust.robust_lmi(box)
-    fig5_nominal, fig5_robust, fig5_closest = figure5_cost(nominal), figure5_cost(lmi.design), figure5_cost(closest.design)
+    fig5_nominal, fig5_robust = figure5_cost(nominal), figure5_cost(lmi.design)
+    fig5_closest = figure5_cost(closest.design)
     if workers > 1:
         with mc.process_pool(workers) as pool:
             sim = mc.simulate_plants(plants, executor=pool)

@@ -17,8 +17,9 @@ read like the other ranges (our choice: the friction of a small geared DC servo 
 of per cent with temperature and position). A normal draw below 0 (5.5 sigma, about 4e-8) is
 clipped to 0.
 
-The simulated Monte Carlo is kept cheap: one run per plant and m1 at Table 2's reference
-(1 rad/s, 0.2 rad: Figure 5's lowest frequency), which gives both Figure 5's metric (the RMS
+The simulated Monte Carlo is kept cheap: one run per plant and m1 at this project's Table 2
+reference (1 rad/s, 0.2 rad: Figure 5's lowest frequency; the paper does not give Table 2's
+reference, notebook 11 explains the choice), which gives both Figure 5's metric (the RMS
 tracking error) and Table 2's (the residual after the reference sinusoid is removed), with the
 simulator's defaults (10 s at 1 kHz, 3 s discarded, quantization on, no noise). Each plant is
 :func:`~npid_lib.servo.loop.simulate_batch` over the m1 grid with the plant's ``ServoParams``

@@ -315,6 +315,32 @@ The dashboards (12, 13) are shown here as their static render. To show them live
 """
 
 
+#: The ``@font-face`` rules of MathJax 2.7's NativeMML stylesheet, by their key there: family, weight.
+NATIVE_MML_FACES = {1: ("MathJax_Caligraphic", None), 2: ("MathJax_Caligraphic", "bold"), 3: ("MathJax_AMS", None),
+                    4: ("MathJax_Script", None), 5: ("MathJax_Fraktur", None), 6: ("MathJax_Fraktur", "bold")}
+
+
+def native_mml_font_faces() -> dict:
+    """NativeMML's TeX web-font faces, each pointed at the installed font of that name (no URL)."""
+    faces = {}
+    for key, (family, weight) in NATIVE_MML_FACES.items():
+        face = {"font-family": f"{family}-WEB", "src": f"local('{family}')"}
+        if weight:
+            face["font-weight"] = weight
+        faces[f"@font-face /*{key}*/"] = face
+    return faces
+
+
+def check_native_mml_faces(mathjax: Path) -> None:
+    """Stop the build if the shipped MathJax declares other NativeMML TeX faces than NATIVE_MML_FACES."""
+    text = (mathjax / "config" / MATHJAX_PATH.split("?config=")[1]).with_suffix(".js").read_text()
+    found = {int(k): (fam[:-len("-WEB")], w or None) for k, fam, w in re.findall(
+        r'"@font-face /\*(\d+)\*/":\{"font-family":"([^"]+)",(?:"font-weight":"(\w+)",)?src:"url', text)}
+    if found != NATIVE_MML_FACES:
+        raise BookError(f"book: MathJax's NativeMML font faces are {found}, book/build.py expects "
+                        f"{NATIVE_MML_FACES} (NATIVE_MML_FACES)")
+
+
 def config_yaml(edition: str) -> str:
     mathjax2 = {
         "tex2jax": {"inlineMath": [["\\(", "\\)"]], "displayMath": [["\\[", "\\]"]],
@@ -324,6 +350,12 @@ def config_yaml(edition: str) -> str:
                      "scale": 92,  # STIX sits large beside the theme's text
                      "linebreaks": {"automatic": True}},  # long sympy results wrap, not cut off
         "CommonHTML": {"linebreaks": {"automatic": True}},
+        # the combined config also starts the NativeMML output jax (unused: HTML-CSS renders), and
+        # its stylesheet gives [mathvariant] and .MJX-tex-* elements TeX web fonts from
+        # fonts/HTML-CSS/TeX/otf/, which the package does not ship; the AssistiveMML extension's
+        # hidden MathML is such an element, and Chromium lays MathML out natively, so a \mathbb
+        # made it fetch MathJax_AMS-Regular.otf (404). Those faces take installed fonts only.
+        "NativeMML": {"styles": native_mml_font_faces()},
         "menuSettings": {"zoom": "None"},
         "showMathMenu": False,
         "messageStyle": "none",
@@ -399,6 +431,7 @@ def lay_out(edition: str) -> list[Chapter]:
     (SRC / "index.md").write_text(landing_page(chs, edition))
     (SRC / "_config.yml").write_text(config_yaml(edition))
     (SRC / "_toc.yml").write_text(toc_yaml(chs))
+    check_native_mml_faces(mathjax_source())
     shutil.copytree(mathjax_source(), SRC / "_vendor" / MATHJAX_DIR)
     shutil.copy2(Path(__file__).with_name("npid-book.css"), SRC / "_vendor" / "npid-book.css")
     return chs

@@ -6,10 +6,12 @@ STAMP  := $(VENV)/.installed
 PORT   ?= 8888
 # The folder make lab serves (make student serves student/).
 LAB_ROOT ?= notebooks
-# The book's edition (make book EDITION=instructor) and the folder make dashboards serves.
+# The book's edition (make book EDITION=instructor); the folder make dashboards builds its apps
+# from (its dashboard notebooks) and the folder it builds them into, the only one Voila serves.
 EDITION ?= student
 BOOK_EDITIONS := student instructor
 DASHBOARD_ROOT ?= notebooks
+APPS_DIR ?= build/apps
 # A bad EDITION stops make book with one line (and exit status 2) before anything is built.
 ifneq ($(filter book,$(MAKECMDGOALS)),)
 ifneq ($(words $(EDITION)) $(filter $(BOOK_EDITIONS),$(EDITION)),1 $(strip $(EDITION)))
@@ -64,14 +66,17 @@ test-browser: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests/test_browser_*.py -p no:cacheprovider -s
 
 ## make book: the course book, a static site of every notebook with its stored outputs (Jupyter Book),
-## into build/book/html/ (index.html); student edition, or EDITION=instructor with the solutions.
+## into build/book/html/ (index.html); or EDITION=instructor, with the solutions, into
+## build/book/instructor/html/ (the student site is never overwritten by it).
 book: $(STAMP)
 	$(BIN)/python book/build.py "$(EDITION)"
 
 ## make dashboards: notebooks 12 and 13 as Voila apps on 127.0.0.1 with a fresh token (PORT=);
-## both URLs are printed. Code hidden, widgets live; a failing cell shows its traceback in the page.
+## both URLs are printed. An app is its notebook without the exercises and the derivation, built
+## into build/apps/ (APPS_DIR), the only folder served. Code hidden, widgets live; a failing cell
+## shows its traceback in the page.
 dashboards: $(STAMP)
-	@exec $(BIN)/python book/dashboards.py $(PORT) $(DASHBOARD_ROOT)
+	@exec $(BIN)/python book/dashboards.py $(PORT) $(DASHBOARD_ROOT) $(APPS_DIR)
 
 ## Re-execute every notebook in place (fresh kernel, pinned environment) to refresh stored outputs.
 notebooks: $(STAMP)

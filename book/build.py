@@ -47,7 +47,8 @@ NOTEBOOKS = PROJECT / "notebooks"
 README = PROJECT / "README.md"
 OUT = PROJECT / "build" / "book"
 SRC = OUT / "src"
-HTML = OUT / "html"
+HTML = OUT / "html"  #: the student edition's site (make book)
+INSTRUCTOR_HTML = OUT / "instructor" / "html"  #: the instructor edition's, apart so it never replaces it
 COURSE = OUT / "course"  #: nbgrader course folder of the book's student edition (not build/course)
 EDITIONS = ("student", "instructor")
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
@@ -68,6 +69,12 @@ LIVE_NOTE = (
     "`{name}` (Voila: code hidden, sliders and figures live); or `make lab`, open the notebook and "
     "run all cells.\n```"
 )
+
+
+LIVE_NOTE_ABOVE = LIVE_NOTE.replace(
+    "This is the dashboard's static render at its default setting.",
+    "The dashboard's default setting is the figure above (its static render, the same picture, is not "
+    "repeated here).")
 
 
 @dataclass(frozen=True)
@@ -202,9 +209,21 @@ def myst_anchor(heading: str) -> str:
     return default_slugify(text)
 
 
+#: An anchor written into a notebook's Markdown (for a heading whose text makes a poor anchor).
+HTML_ANCHOR = re.compile(r'<a id="([\w.-]+)"></a>')
+
+
+def html_anchors(nb: dict) -> list[str]:
+    return [m[1] for c in nb["cells"] if c["cell_type"] == "markdown" for m in HTML_ANCHOR.finditer("".join(c["source"]))]
+
+
 def rewrite_links(nbs: dict[str, dict]) -> int:
-    """Rewrite JupyterLab heading anchors (``x.ipynb#Some-heading``) to MyST's; return the count."""
-    anchors = {stem: {lab_anchor(h): myst_anchor(h) for h in headings(nb)} for stem, nb in nbs.items()}
+    """Rewrite JupyterLab heading anchors (``x.ipynb#Some-heading``) to MyST's; return the count.
+
+    An ``<a id="name"></a>`` in the target notebook is an anchor of its own, kept as it is.
+    """
+    anchors = {stem: {**{lab_anchor(h): myst_anchor(h) for h in headings(nb)}, **{a: a for a in html_anchors(nb)}}
+               for stem, nb in nbs.items()}
     count = 0
     for stem, nb in nbs.items():
         def fix(m: re.Match) -> str:
@@ -216,7 +235,7 @@ def rewrite_links(nbs: dict[str, dict]) -> int:
             if anchor is None:
                 return m[0]
             if anchor not in anchors[tstem]:
-                raise BookError(f"book: {stem} links to #{anchor} in {tstem}, which has no such heading")
+                raise BookError(f"book: {stem} links to #{anchor} in {tstem}, which has no such heading or anchor")
             count += 1
             return f"]({target}#{anchors[tstem][anchor]})"
 
@@ -251,19 +270,69 @@ def tagged_display_maths(nbs: dict[str, dict]) -> int:
     return count
 
 
+#: nbval's directive comments (``# NBVAL_IGNORE_OUTPUT`` ...): for the test run, not for the reader.
+NBVAL_LINE = re.compile(r"^[ \t]*# *NBVAL_\w+[ \t]*\n?", re.M)
+
+
+def strip_nbval(nbs: dict[str, dict]) -> int:
+    """Drop nbval's directive lines from the book's copy of the code cells; return the count."""
+    count = 0
+    for nb in nbs.values():
+        for cell in nb["cells"]:
+            if cell["cell_type"] == "code":
+                text, n = NBVAL_LINE.subn("", "".join(cell["source"]))
+                cell["source"], count = text, count + n
+    return count
+
+
+#: Two figures look the same when their 120 x 80 grey thumbnails differ by less than this (0 to 1).
+SAME_FIGURE = 0.05
+
+
+def _thumb(png_b64: str):
+    import base64
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    im = Image.open(io.BytesIO(base64.b64decode(png_b64))).convert("RGBA")
+    flat = Image.new("RGBA", im.size, "white")
+    flat.alpha_composite(im)
+    return np.asarray(flat.convert("L").resize((120, 80), Image.LANCZOS), dtype=float) / 255
+
+
+def same_figure(a: str, b: str) -> bool:
+    """Whether two base64 PNGs show the same figure (drawn at other sizes or palettes)."""
+    return float(abs(_thumb(a) - _thumb(b)).mean()) < SAME_FIGURE
+
+
 def static_dashboards(nb: dict, name: str) -> int:
     """Drop the widget views (the snapshot stored with each stays) and say how to run it live."""
     found = 0
     cells = []
+    last_png = None  # the figure shown last above, with only Markdown after it
     for cell in nb["cells"]:
         cells.append(cell)
         outs = cell.get("outputs", [])
         if any(WIDGET_VIEW in o.get("data", {}) for o in outs):
+            note = LIVE_NOTE
             for o in outs:
-                o.get("data", {}).pop(WIDGET_VIEW, None)
+                data = o.get("data", {})
+                data.pop(WIDGET_VIEW, None)
+                # in JupyterLab the live dashboard stands where its snapshot is stored; in the book
+                # the snapshot would repeat a figure the notebook has just drawn at the same setting
+                if last_png and "image/png" in data and same_figure(last_png, data["image/png"]):
+                    del data["image/png"]
+                    note = LIVE_NOTE_ABOVE
+            cell["outputs"] = [o for o in outs if o.get("output_type") not in ("display_data", "execute_result")
+                               or set(o.get("data", {})) - {"text/plain"}]
             found += 1
             cells.append({"cell_type": "markdown", "id": f"npid-book-live-{found}", "metadata": {},
-                          "source": LIVE_NOTE.format(name=name)})
+                          "source": note.format(name=name)})
+        if cell["cell_type"] == "code":
+            pngs = [o["data"]["image/png"] for o in cell.get("outputs", []) if "image/png" in o.get("data", {})]
+            last_png = pngs[-1] if pngs else None
     nb["cells"] = cells
     nb["metadata"].pop("widgets", None)
     return found
@@ -293,7 +362,9 @@ def landing_page(chs: list[Chapter], edition: str) -> str:
 {intro}
 
 {edition_line} (`make book EDITION={other}` builds the {other} edition.) Every page shows the
-notebook's stored outputs; nothing was re-executed to build this site.
+notebook's stored outputs; nothing was re-executed to build this site. To run the notebooks,
+the exercises and the dashboards yourself you need a clone of the suite's repository (the
+folder holding `README.md`, `Makefile` and `notebooks/`); the commands below run inside it.
 
 ## Chapters
 
@@ -305,14 +376,24 @@ notebook's stored outputs; nothing was re-executed to build this site.
 
 {readme_section(readme, "Reading path")}
 
+## Coursework
+
+{readme_section(readme, "Coursework")}
+
 ## Running the suite
 
-{readme_section(readme, "Two commands")}
+{readme_section(readme, "Two commands").replace(SITE_AND_APPS, "(described below)")}
 
-The dashboards (12, 13) are shown here as their static render. To show them live without code,
-`make dashboards` serves them as Voila apps on 127.0.0.1 and prints their URLs; see
-*Course site and apps* in the README.
+{SITE_NOTE}
 """
+
+
+#: The README's pointer to its own section on the book and the apps, reworded on the landing page.
+SITE_AND_APPS = "(see *Course site and apps*)"
+SITE_NOTE = """`make book` builds this site into `build/book/html/` (`make book EDITION=instructor` into
+`build/book/instructor/html/`). The dashboards (12, 13) are shown here as their static render. To
+use them live without code, `make dashboards` serves them as Voila apps on 127.0.0.1 and prints
+their URLs; an app is the dashboard alone, without the notebook's derivation and exercises."""
 
 
 #: The ``@font-face`` rules of MathJax 2.7's NativeMML stylesheet, by their key there: family, weight.
@@ -422,6 +503,7 @@ def lay_out(edition: str) -> list[Chapter]:
     nbs = student_editions(chs) if edition == "student" else instructor_editions(chs)
     rewrite_links(nbs)
     tagged_display_maths(nbs)
+    strip_nbval(nbs)
     if SRC.exists():
         shutil.rmtree(SRC)
     (SRC / "_vendor").mkdir(parents=True)
@@ -435,6 +517,11 @@ def lay_out(edition: str) -> list[Chapter]:
     shutil.copytree(mathjax_source(), SRC / "_vendor" / MATHJAX_DIR)
     shutil.copy2(Path(__file__).with_name("npid-book.css"), SRC / "_vendor" / "npid-book.css")
     return chs
+
+
+def html_dir(edition: str) -> Path:
+    """Where the edition's site is written."""
+    return HTML if edition == "student" else INSTRUCTOR_HTML
 
 
 def build(edition: str = "student") -> Path:
@@ -453,19 +540,21 @@ def build(edition: str = "student") -> Path:
     if done.returncode != 0 or not (built / "index.html").exists():
         raise BookError(f"book: jupyter-book build failed (exit {done.returncode}); see {log}")
     warnings = [ln for ln in log.read_text().splitlines() if "WARNING" in ln]
-    if HTML.exists():
-        shutil.rmtree(HTML)
-    shutil.move(str(built), str(HTML))
-    (HTML / ".nojekyll").write_text("")  # GitHub Pages: serve _static/ as it is
-    missing = [ch.stem for ch in chs if not (HTML / f"{ch.stem}.html").exists()]
+    html = html_dir(edition)
+    if html.exists():
+        shutil.rmtree(html)
+    html.parent.mkdir(parents=True, exist_ok=True)
+    shutil.move(str(built), str(html))
+    (html / ".nojekyll").write_text("")  # GitHub Pages: serve _static/ as it is
+    missing = [ch.stem for ch in chs if not (html / f"{ch.stem}.html").exists()]
     if missing:
         raise BookError(f"book: no page written for {', '.join(missing)}; see {log}")
     for w in warnings:
         print(w)
     if warnings:
         raise BookError(f"book: Sphinx reported {len(warnings)} warning(s) (above); see {log}")
-    print(f"book: {edition} edition, {len(chs)} chapters, in {time.monotonic() - t0:.0f} s: {HTML / 'index.html'}")
-    return HTML / "index.html"
+    print(f"book: {edition} edition, {len(chs)} chapters, in {time.monotonic() - t0:.0f} s: {html / 'index.html'}")
+    return html / "index.html"
 
 
 def main(argv: list[str]) -> int:

@@ -1,5 +1,7 @@
 """book/build.py without a browser: chapters from notebooks/ and the README, the student edition's
-outputs, the cross-link rewrite, the maths rewrite, and `make book`'s EDITION check."""
+outputs, the cross-link rewrite, the maths rewrite, nbval's directives, the dashboards' snapshots,
+the landing page, the MathJax font faces, the apps of book/dashboards.py, and `make book`'s
+EDITION check (and that it checks nothing for other targets)."""
 from __future__ import annotations
 
 import importlib.util
@@ -91,6 +93,53 @@ def test_lab_anchors_become_myst_anchors_and_a_missing_heading_stops_the_build()
         book.rewrite_links(bad)
 
 
+def test_html_anchors_are_link_targets():
+    nbs = {"01-a": _nb(_md("[s6](02-b.ipynb#section-6), [none](02-b.ipynb#section-9)")),
+           "02-b": _nb(_md('<a id="section-6"></a>\n\n## 6. $Q_{k_1}$, Eqns (16) and (34)'))}
+    with pytest.raises(book.BookError, match="#section-9 in 02-b, which has no such heading or anchor"):
+        book.rewrite_links(nbs)
+    nbs["01-a"]["cells"][0]["source"] = "[s6](02-b.ipynb#section-6)"
+    assert book.rewrite_links(nbs) == 1 and "(02-b.ipynb#section-6)" in nbs["01-a"]["cells"][0]["source"]
+
+
+def test_the_cross_links_named_by_section_reach_it():
+    nbs = book.instructor_editions(book.chapters())
+    book.rewrite_links(nbs)  # a missing anchor would stop it
+    text = {stem: "".join("".join(c["source"]) for c in nb["cells"]) for stem, nb in nbs.items()}
+    assert "(01-srv02b-design.ipynb#section-6)" in text["08-figure8-sectors"]
+    assert "(04-theorem2-tracking.ipynb#section-7)" in text["10-figures5-7-frequency-sweep"]
+
+
+def test_next_notebook_lines_link_the_next_notebook():
+    chs = book.chapters()
+    for ch, nxt in zip(chs[:13], chs[1:14]):
+        text = "".join("".join(c["source"]) for c in json.loads(ch.path.read_text())["cells"]
+                       if c["cell_type"] == "markdown")
+        assert f"Next notebook: [**{nxt.stem[:2]} · " in text and f"]({nxt.path.name})" in text, ch.stem
+        assert "This is the last notebook" not in text, ch.stem
+
+
+def test_nbval_directives_are_not_in_the_book():
+    nbs = {"x": _nb(_code("# NBVAL_IGNORE_OUTPUT\nd = dash()\n  # NBVAL_SKIP\nx = 1  # NBVAL_ not a directive", "a"))}
+    assert book.strip_nbval(nbs) == 2
+    assert nbs["x"]["cells"][0]["source"] == "d = dash()\nx = 1  # NBVAL_ not a directive"
+
+
+def test_landing_page_points_only_at_what_it_holds():
+    page = " ".join(book.landing_page(book.chapters(), "student").split())
+    assert "## Coursework" in page and "see *Coursework* below" in page
+    assert "Course site and apps" not in page and "a clone of the suite's repository" in page
+    assert book.html_dir("student") == book.HTML and book.html_dir("instructor") != book.HTML
+
+
+def test_mathjax_native_mml_faces_ask_for_no_file():
+    book.check_native_mml_faces(book.mathjax_source())  # the shipped MathJax declares those six
+    faces = book.native_mml_font_faces()
+    assert len(faces) == 6 and all("url(" not in f["src"] and f["src"].startswith("local(") for f in faces.values())
+    cfg = json.loads(book.config_yaml("student"))["sphinx"]["config"]["mathjax2_config"]
+    assert cfg["NativeMML"]["styles"] == faces
+
+
 def test_tagged_multiline_display_maths_becomes_an_unnumbered_equation():
     nbs = {"x": _nb(_md("Rule:\n\n$$a = \\begin{cases}1\\\\2\\end{cases} \\tag{3}$$\n\nText $$b$$ and $$c$$."))}
     assert book.tagged_display_maths(nbs) == 1
@@ -110,6 +159,57 @@ def test_dashboards_keep_their_snapshot_and_say_how_to_run_live():
     assert {"12", "13"} <= {p.name[:2] for p in book.dashboards()}
 
 
+def test_a_snapshot_that_repeats_the_figure_above_is_not_shown_twice():
+    """Notebook 12 draws its default figure, then stores the dashboard's snapshot of the same."""
+    for stem, repeated in (("12-live-sweep", True), ("13-sector-explorer", False)):
+        nb = json.loads((book.NOTEBOOKS / f"{stem}.ipynb").read_text())
+        pngs = sum("image/png" in o.get("data", {}) for c in nb["cells"] for o in c.get("outputs", []))
+        assert book.static_dashboards(nb, f"{stem}.ipynb") == 1
+        left = sum("image/png" in o.get("data", {}) for c in nb["cells"] for o in c.get("outputs", []))
+        notes = [c["source"] for c in nb["cells"] if c.get("id", "").startswith("npid-book-live")]
+        assert left == pngs - repeated and ("the figure above" in notes[0]) == repeated, stem
+
+
+def _dashboards_module():
+    spec = importlib.util.spec_from_file_location("npid_book_dashboards", REPO / "book" / "dashboards.py")
+    mod = sys.modules.get(spec.name)
+    if mod is None:
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = mod
+        spec.loader.exec_module(mod)
+    return mod
+
+
+def test_an_app_is_the_dashboard_without_the_coursework(tmp_path):
+    dash = _dashboards_module()
+    apps = dash.build_apps(book.NOTEBOOKS, tmp_path / "apps")
+    assert sorted(p.name for p in (tmp_path / "apps").iterdir()) == sorted(p.name for p in book.dashboards())
+    for app in apps:
+        source = json.loads((book.NOTEBOOKS / app.name).read_text())
+        cells = json.loads(app.read_text())["cells"]
+        text = "".join("".join(c["source"]) for c in cells)
+        assert "Exercise" not in text and "BEGIN SOLUTION" not in text and "Run All Cells" not in text
+        assert not [c for c in cells if "nbgrader" in c["metadata"]] and len(cells) < len(source["cells"]) / 3
+        assert cells[0]["source"] == source["cells"][0]["source"]  # the title cell
+        assert dash.APP_NOTE in text
+        view = [c for c in source["cells"] if c["cell_type"] == "code"
+                and any(book.WIDGET_VIEW in o.get("data", {}) for o in c.get("outputs", []))]
+        assert view[0]["source"] in [c["source"] for c in cells]
+
+
+def test_an_app_keeps_the_cells_its_dashboard_needs_and_no_exercise():
+    dash = _dashboards_module()
+    view = {"output_type": "execute_result", "metadata": {}, "data": {book.WIDGET_VIEW: {"model_id": "a"}}}
+    nb = _nb(_md("# 99 · T", "t"), _code("%matplotlib inline\nimport w", "s"), _md("## Derivation", "d"),
+             _code("k = 2\nprint(k)", "k"), _code("unused = 3", "u"), _md("## The dashboard\n\nIt shows k.", "x"),
+             _code("w.dash(k)", "v", [view]), _md("## Exercises", "e"), _code("answer = k", "a"))
+    app = dash.app_notebook(nb, "99.ipynb")
+    assert [c["id"] for c in app["cells"]] == ["t", "s", "k", "x", "v"]
+    nb["cells"][3]["metadata"]["nbgrader"] = {"solution": True}  # k now only in a graded cell
+    with pytest.raises(dash.BookError, match=r"needs \[.k.\]"):
+        dash.app_notebook(nb, "99.ipynb")
+
+
 @pytest.mark.parametrize("edition", ["teacher", "student instructor", ""])
 def test_make_book_refuses_a_bad_edition_in_one_line(edition):
     done = subprocess.run(["make", "--no-print-directory", "-n", "book", f"EDITION={edition}"], cwd=REPO,
@@ -117,6 +217,12 @@ def test_make_book_refuses_a_bad_edition_in_one_line(edition):
     assert done.returncode == 2 and done.stdout == ""
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "EDITION must be student or instructor" in lines[0] and repr(edition) in lines[0]
+
+
+def test_the_edition_check_is_for_make_book_only():
+    done = subprocess.run(["make", "--no-print-directory", "-n", "lab", "EDITION=teacher"], cwd=REPO,
+                          capture_output=True, text=True)
+    assert done.returncode == 0 and "EDITION" not in done.stderr
 
 
 def test_build_refuses_a_bad_edition():

@@ -1,14 +1,17 @@
 """`make dashboards`: the dashboards as Voila apps, driven in headless Chromium.
 
-`make dashboards PORT=... DASHBOARD_ROOT=...` is started on a copy of the dashboard notebooks
-(found as book/build.py finds them) plus one notebook that fails on purpose. The test reads the
-URLs it prints (one per dashboard, with the token), checks that the token is required, and in
-a browser context that may reach only that server: each app is ready (figure painted, sliders
-shown) within 30 s, shows no code cell and none of its code, loads nothing from the web (FontAwesome included), and
-its first slider, stepped with
-the keyboard and then dragged with the mouse, repaints the ipympl figure and changes the
-readout. The time from each slider step to the repaint is reported (stdout, record_property and
-``voila-timing.txt``), never asserted. The failing notebook shows its error in the page.
+`make dashboards PORT=... DASHBOARD_ROOT=... APPS_DIR=...` is started on a copy of the dashboard
+notebooks (found as book/build.py finds them) plus one dashboard that fails on purpose. The test
+reads the URLs it prints (one per dashboard, with the token), checks that the token is required,
+that the apps' folder holds the apps only, without an exercise or an nbgrader cell, and that
+no other notebook can be opened (404). In a browser context that may reach only that server:
+each app is ready (figure painted, sliders shown) within 30 s with the dashboard in the first
+screen, shows no code cell and none of its code, no exercise, no check's "right." and no
+"Run All Cells" instruction, loads nothing from the web (FontAwesome included) and no lab
+extension but the widget managers, and its first slider, stepped with the keyboard and then
+dragged with the mouse, repaints the ipympl figure and changes the readout. The time from each
+slider step to the repaint is reported (stdout, record_property and ``voila-timing.txt``),
+never asserted. The failing dashboard shows its error in the page.
 """
 from __future__ import annotations
 
@@ -38,6 +41,10 @@ FONTAWESOME_CSS = ("voila/templates/npid/static/fontawesome/css/all.min.css",
 N_KEY_STEPS = 4
 BROKEN = "99-broken-dashboard.ipynb"
 BROKEN_MESSAGE = "this dashboard fails on purpose (test_browser_voila)"
+#: A notebook that is not a dashboard: copied beside them, it must not be served.
+OTHER = "11-table2-friction-residual.ipynb"
+#: What only the coursework prints or says (an app holds none of it).
+COURSEWORK_TEXT = ("Exercise", "right.", "not yet", "Model answer", "Run All Cells", "BEGIN SOLUTION")
 
 
 def _book_module():
@@ -50,10 +57,27 @@ def _book_module():
     return mod
 
 
+def _dashboards_module():
+    spec = importlib.util.spec_from_file_location("npid_book_dashboards", REPO / "book" / "dashboards.py")
+    mod = sys.modules.get(spec.name)
+    if mod is None:
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = mod
+        spec.loader.exec_module(mod)
+    return mod
+
+
 def _broken_notebook() -> dict:
+    """A dashboard (its cell stores a widget view, so it becomes an app) whose build fails."""
+    view = {"output_type": "display_data", "metadata": {},
+            "data": {"application/vnd.jupyter.widget-view+json": {"model_id": "0", "version_major": 2,
+                                                                  "version_minor": 0}}}
     cells = [
         {"cell_type": "markdown", "id": "title", "metadata": {}, "source": "# A dashboard whose build fails"},
-        {"cell_type": "code", "id": "fails", "metadata": {}, "execution_count": None, "outputs": [],
+        {"cell_type": "code", "id": "setup", "metadata": {}, "execution_count": None, "outputs": [],
+         "source": "import sys"},
+        {"cell_type": "markdown", "id": "shows", "metadata": {}, "source": "## The dashboard\n\nIt fails."},
+        {"cell_type": "code", "id": "fails", "metadata": {}, "execution_count": None, "outputs": [view],
          "source": f"raise ValueError({BROKEN_MESSAGE!r})"},
     ]
     return {"cells": cells, "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
@@ -62,18 +86,21 @@ def _broken_notebook() -> dict:
 
 @pytest.fixture(scope="module")
 def voila(tmp_path_factory):
-    """(base URL, token, {notebook name: URL}, root): `make dashboards` on a copy, stopped at the end."""
+    """(base URL, token, {notebook name: URL}, apps folder): `make dashboards` on a copy, stopped at the end."""
     apps = _book_module().dashboards(NOTEBOOKS)
     assert {"12", "13"} <= {p.name[:2] for p in apps}, f"dashboards found: {apps}"
     root = tmp_path_factory.mktemp("dashboards")
     for nb in apps:
         shutil.copy2(nb, root / nb.name)
     (root / BROKEN).write_text(json.dumps(_broken_notebook()))
+    (root / OTHER).write_text((NOTEBOOKS / OTHER).read_text())  # not a dashboard: never served
+    apps_dir = tmp_path_factory.mktemp("apps")
     port = free_port()
     runtime = tmp_path_factory.mktemp("jupyter-runtime")
     env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(runtime), JUPYTER_TOKEN="")
     env.pop("MPLBACKEND", None)  # the apps' kernels use ipympl
-    proc = subprocess.Popen(["make", "--no-print-directory", "dashboards", f"PORT={port}", f"DASHBOARD_ROOT={root}"],
+    proc = subprocess.Popen(["make", "--no-print-directory", "dashboards", f"PORT={port}", f"DASHBOARD_ROOT={root}",
+                             f"APPS_DIR={apps_dir}"],
                             cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     lines: queue.Queue = queue.Queue()
@@ -87,7 +114,7 @@ def voila(tmp_path_factory):
     threading.Thread(target=reader, daemon=True).start()
     try:
         urls, deadline = {}, time.monotonic() + 60
-        while len(urls) < len(apps) and time.monotonic() < deadline:
+        while len(urls) < len(apps) + 1 and time.monotonic() < deadline:
             try:
                 line = lines.get(timeout=max(0.01, deadline - time.monotonic()))
             except queue.Empty:
@@ -98,7 +125,8 @@ def voila(tmp_path_factory):
             m = re.search(rf"(http://127\.0\.0\.1:{port}/voila/render/([\w.-]+\.ipynb)\?token=([0-9a-f]+))", line)
             if m:
                 urls[m[2]] = m[1]
-        assert sorted(urls) == [p.name for p in apps], "make dashboards did not print both URLs:\n" + "".join(log)
+        assert sorted(urls) == sorted([p.name for p in apps] + [BROKEN]), \
+            "make dashboards did not print the apps' URLs:\n" + "".join(log)
         token = next(iter(urls.values())).split("token=")[1]
         base = f"http://127.0.0.1:{port}/"
         status = None
@@ -111,7 +139,7 @@ def voila(tmp_path_factory):
             except OSError:
                 time.sleep(0.2)
         assert status is not None, "Voila did not answer:\n" + "".join(log)
-        yield base, token, urls, root
+        yield base, token, urls, apps_dir
     finally:
         try:
             os.killpg(os.getpgid(proc.pid), signal.SIGTERM)
@@ -157,6 +185,25 @@ def test_the_token_is_required(voila):
     assert len(token) >= 32
 
 
+def test_the_apps_folder_holds_the_apps_only(voila):
+    _, _, urls, apps_dir = voila
+    assert sorted(p.name for p in apps_dir.iterdir()) == sorted(urls)
+    for name in urls:
+        cells = json.loads((apps_dir / name).read_text())["cells"]
+        assert not [c for c in cells if "nbgrader" in c.get("metadata", {})], f"{name}: an nbgrader cell"
+        text = "".join("".join(c["source"]) for c in cells)
+        assert not [t for t in COURSEWORK_TEXT if t in text], f"{name}: coursework in the app"
+        assert not any(c.get("outputs") for c in cells if c["cell_type"] == "code"), f"{name}: stored outputs"
+
+
+@pytest.mark.parametrize("path", [f"voila/render/{OTHER}", f"voila/files/{OTHER}", "voila/render/notebooks/" + OTHER])
+def test_no_other_notebook_is_served(voila, path):
+    base, token, _, _ = voila
+    with pytest.raises(urllib.error.HTTPError) as refused:
+        urllib.request.urlopen(f"{base}{path}?token={token}", timeout=30)
+    assert refused.value.code == 404, (path, refused.value.code)
+
+
 class _NoRedirect(urllib.request.HTTPRedirectHandler):
     def redirect_request(self, *args, **kwargs):
         return None
@@ -177,7 +224,7 @@ def _first_code_lines(name: str) -> list[str]:
 
 @pytest.mark.parametrize("name", [p.name for p in _book_module().dashboards(NOTEBOOKS)])
 def test_dashboard_app_in_browser(voila, local_only, name, record_property):
-    base, token, urls, root = voila
+    base, token, urls, apps_dir = voila
     prefix = name[:2]
     page = local_only.new_page()
     page.set_default_timeout(APP_READY_S * 1000)
@@ -198,6 +245,13 @@ def test_dashboard_app_in_browser(voila, local_only, name, record_property):
         shown = [ln for ln in _first_code_lines(name) if ln in text]
         assert not shown, f"{name} shows code: {shown}"
         assert "Traceback" not in text and "Error" not in page.locator(".jp-OutputArea").first.inner_text()
+        coursework = [t for t in COURSEWORK_TEXT if t in text]
+        assert not coursework, f"{name} shows coursework: {coursework}"
+        top = page.locator(".widget-slider").first.bounding_box()["y"] + page.evaluate("window.scrollY")
+        assert top < page.viewport_size["height"], f"{name}: the dashboard starts {top:.0f} px down the page"
+        labs = sorted({u.split("/labextensions/")[1].split("/static/")[0] for u in local_only.loaded
+                       if "/labextensions/" in u and "/static/" in u})
+        assert set(labs) <= set(_dashboards_module().APP_EXTENSIONS), f"{name} loaded lab extensions {labs}"
 
         canvas = nb.figure_canvas()
         before = canvas.screenshot()
@@ -231,17 +285,17 @@ def test_dashboard_app_in_browser(voila, local_only, name, record_property):
         page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
         page.wait_for_function("() => [...document.fonts].some(f => f.family.includes('Font Awesome')"
                                " && f.status === 'loaded')", timeout=10000)
-        shots = root.parent / f"voila-{prefix}.png"
+        shots = apps_dir.parent / f"voila-{prefix}.png"
         page.screenshot(path=str(shots))
 
         median = median_ms(times)
         record_property("app_ready_s", round(ready_s, 1))
         record_property("slider_to_redraw_ms_all", [round(t, 1) for t in times])
-        report = (f"Voila {name}: ready in {ready_s:.1f} s; first slider {label!r} step to repainted figure: "
+        report = (f"Voila {name}: ready in {ready_s:.1f} s, dashboard {top:.0f} px down; lab extensions {labs}; first slider {label!r} step to repainted figure: "
                   f"median {median:.0f} ms over {len(times)} key steps ({', '.join(f'{t:.0f}' for t in times)} ms; "
                   f"readout changed after {', '.join(f'{t:.0f}' for t in text_times)} ms); mouse drag to {v_drag}: "
                   f"first repaint {drag_ms:.0f} ms after pointerdown; {changed} canvas pixels changed; screenshot {shots}")
-        (root.parent / f"voila-timing-{prefix}.txt").write_text(report + "\n")
+        (apps_dir.parent / f"voila-timing-{prefix}.txt").write_text(report + "\n")
         print(report)
     finally:
         page.close()

@@ -209,20 +209,25 @@ def myst_anchor(heading: str) -> str:
     return default_slugify(text)
 
 
-#: An anchor written into a notebook's Markdown (for a heading whose text makes a poor anchor).
-HTML_ANCHOR = re.compile(r'<a id="([\w.-]+)"></a>')
+#: An anchor written into a notebook's Markdown just above a heading (whose text, maths or
+#: brackets in it, makes a poor JupyterLab anchor): ``<a id="section-6"></a>`` then ``## 6. ...``.
+HTML_ANCHOR = re.compile(r'<a id="([\w.-]+)"></a>\s*\n(?:\s*\n)*#{1,6}\s+(.+?)\s*$', re.M)
 
 
-def html_anchors(nb: dict) -> list[str]:
-    return [m[1] for c in nb["cells"] if c["cell_type"] == "markdown" for m in HTML_ANCHOR.finditer("".join(c["source"]))]
+def html_anchors(nb: dict) -> dict[str, str]:
+    """``{anchor: the heading just below it}`` of the notebook's ``<a id>`` anchors."""
+    return {m[1]: m[2] for c in nb["cells"] if c["cell_type"] == "markdown"
+            for m in HTML_ANCHOR.finditer("".join(c["source"]))}
 
 
 def rewrite_links(nbs: dict[str, dict]) -> int:
     """Rewrite JupyterLab heading anchors (``x.ipynb#Some-heading``) to MyST's; return the count.
 
-    An ``<a id="name"></a>`` in the target notebook is an anchor of its own, kept as it is.
+    An ``<a id="name"></a>`` just above a heading in the target notebook is an anchor too; the
+    book links the heading's own anchor (Sphinx resolves only those across pages).
     """
-    anchors = {stem: {**{lab_anchor(h): myst_anchor(h) for h in headings(nb)}, **{a: a for a in html_anchors(nb)}}
+    anchors = {stem: {**{lab_anchor(h): myst_anchor(h) for h in headings(nb)},
+                      **{a: myst_anchor(h) for a, h in html_anchors(nb).items()}}
                for stem, nb in nbs.items()}
     count = 0
     for stem, nb in nbs.items():

@@ -99,15 +99,16 @@ def test_html_anchors_are_link_targets():
     with pytest.raises(book.BookError, match="#section-9 in 02-b, which has no such heading or anchor"):
         book.rewrite_links(nbs)
     nbs["01-a"]["cells"][0]["source"] = "[s6](02-b.ipynb#section-6)"
-    assert book.rewrite_links(nbs) == 1 and "(02-b.ipynb#section-6)" in nbs["01-a"]["cells"][0]["source"]
+    assert book.rewrite_links(nbs) == 1
+    assert "(02-b.ipynb#" + book.myst_anchor("6. $Q_{k_1}$, Eqns (16) and (34)") + ")" in nbs["01-a"]["cells"][0]["source"]
 
 
 def test_the_cross_links_named_by_section_reach_it():
     nbs = book.instructor_editions(book.chapters())
     book.rewrite_links(nbs)  # a missing anchor would stop it
     text = {stem: "".join("".join(c["source"]) for c in nb["cells"]) for stem, nb in nbs.items()}
-    assert "(01-srv02b-design.ipynb#section-6)" in text["08-figure8-sectors"]
-    assert "(04-theorem2-tracking.ipynb#section-7)" in text["10-figures5-7-frequency-sweep"]
+    assert "[notebook 01, section 6](01-srv02b-design.ipynb#6-" in text["08-figure8-sectors"]
+    assert "[Notebook 04, section 7](04-theorem2-tracking.ipynb#7-" in text["10-figures5-7-frequency-sweep"]
 
 
 def test_next_notebook_lines_link_the_next_notebook():

@@ -22,8 +22,8 @@ fails to build shows its error and traceback in the page (``show_tracebacks``), 
 or Voila's "run with --show_tracebacks" hint. The page template is Voila's ``lab`` with the
 FontAwesome stylesheets it links from a CDN served by Voila itself (``book/voila-template/``,
 FontAwesome 6 with its v4 shims from the pinned PyPI package ``fontawesomefree``): the apps load
-nothing from the web. Of the JupyterLab extensions installed, the page loads only the widget
-managers the dashboards draw with (APP_EXTENSIONS), not nbgrader's or Notebook 7's.
+nothing from the web. Of the JupyterLab extensions installed, the page does not load nbgrader's,
+Notebook 7's or Voila's JupyterLab preview (APP_WITHOUT), which are of no use there.
 """
 from __future__ import annotations
 
@@ -48,8 +48,11 @@ TEMPLATE_SOURCE = Path(__file__).resolve().parent / "voila-template"
 JUPYTER_DATA = PROJECT / "build" / "dashboards" / "jupyter"
 #: The folder of the apps, the only one Voila serves.
 APPS = PROJECT / "build" / "apps"
-#: The JupyterLab extensions an app page loads (the rest, nbgrader's and Notebook 7's, are not).
-APP_EXTENSIONS = ("@jupyter-widgets/jupyterlab-manager", "jupyter-matplotlib")
+#: The installed JupyterLab extensions an app page does not load: nothing of them is used there
+#: (nbgrader's, Notebook 7's, Voila's own JupyterLab preview), and in the page they only log
+#: version conflicts. (An allowlist of the widget managers instead also drops the plugin that
+#: provides their widget registry: the sliders never appear.)
+APP_WITHOUT = ("@jupyter/nbgrader", "@jupyter-notebook/lab-extension", "@voila-dashboards/jupyterlab-preview")
 #: Where the coursework starts: this heading and every cell after it are not in an app.
 EXERCISES = re.compile(r"^##\s+Exercises\s*$", re.M)
 #: The notebook's sentence on running it in JupyterLab, and what an app says instead.
@@ -163,7 +166,7 @@ def command(port: int, root: Path, token: str) -> list[str]:
             "--Voila.port_retries=0", f"--token={token}", "--show_tracebacks=True",
             # the page comes at once and each output as its cell runs
             "--progressive_rendering=True", f"--template={TEMPLATE}",
-            *(f"--VoilaConfiguration.extension_allowlist={e}" for e in APP_EXTENSIONS)]
+            *(f"--VoilaConfiguration.extension_denylist={e}" for e in APP_WITHOUT)]
 
 
 def main(argv: list[str]) -> int:

@@ -460,9 +460,10 @@ def config_yaml(edition: str) -> str:
                 "use_download_button": False, "use_fullscreen_button": False,
                 "use_repository_button": False, "show_toc_level": 2,
                 "search_bar_text": "Search this book...",
-                # unset, the theme's page script starts from mode "" and logs "invalid theme mode"
-                "default_mode": "light",
             },
+            # unset, the theme's page script starts from mode "" and logs "invalid theme mode"
+            # (pydata-sphinx-theme reads it from the context; sphinx-book-theme has no option for it)
+            "html_context": {"default_mode": "light"},
             # no _static/ folder in the source: Jupyter Book would add every .js found under the
             # static paths to every page (all of MathJax); _vendor/ is copied to _static/ as it is
             "html_static_path": ["_vendor"],

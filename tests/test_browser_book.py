@@ -131,15 +131,22 @@ _PAGE_STATE_JS = """() => {
 RAW_TEX = re.compile(r"\$\$|\\\(|\\\)|\\\[|\\\]|\\begin\{|\\[A-Za-z]{2,}\b")
 
 
+#: Console messages of the theme's own that say its configuration is wrong.
+THEME_COMPLAINTS = ("invalid theme mode",)
+
+
 def _visit(context, url: str, shots: Path | None = None) -> dict:
     page = context.new_page()
     page.set_default_timeout(PAGE_TIMEOUT_MS)
+    complaints: list[str] = []
+    page.on("console", lambda m: complaints.append(m.text) if any(c in m.text for c in THEME_COMPLAINTS) else None)
     try:
         page.goto(url, wait_until="load")
         mathjax = page.evaluate(_MATHJAX_DONE_JS)
         page.wait_for_function("() => [...document.images].every(i => i.complete)")
         state = page.evaluate(_PAGE_STATE_JS)
         state["mathjax"] = mathjax
+        state["complaints"] = complaints
         if shots is not None:
             page.screenshot(path=str(shots), full_page=False)
         return state
@@ -164,6 +171,7 @@ def test_book_in_browser_offline(offline, site, tmp_path, record_property):
             assert st["mathjax"], f"{name} has maths but MathJax did not load"
             assert st["typeset"] >= st["mathNodes"], f"{name}: {st['mathNodes']} formulas, {st['typeset']} typeset"
         assert st["mathErrors"] == 0, f"{name}: {st['mathErrors']} MathJax errors"
+        assert not st["complaints"], f"{name}: the theme logged {st['complaints']}"
         raw = sorted({m[0] for m in RAW_TEX.finditer(st["text"])})
         assert not raw, f"{name}: raw TeX left in the text: {raw}"
     seconds = time.monotonic() - t0

@@ -10,7 +10,8 @@ every image has loaded (naturalWidth > 0); MathJax has typeset every formula, le
 in the text; every internal link resolves to a page that exists and, with a #fragment, to an
 element with that id. The table of contents lists every notebook in order with its paper section,
 the search page finds a term offline, the dashboards show their static snapshot and how to run
-them live, and the student edition holds no solution.
+them live, and the student edition holds no solution. No page makes the theme complain of its
+configuration ("invalid theme mode"), and in print media code wraps and wide maths is not clipped.
 """
 from __future__ import annotations
 
@@ -239,6 +240,20 @@ def test_book_in_browser_offline(offline, site, tmp_path, record_property):
     page.close()
     assert any("Proposition 3" in h for h in hits), f"search for 'Proposition' found {hits}"
     assert offline.blocked == [] and offline.failed == [], (offline.blocked, offline.failed)
+
+    # print: code and printouts wrap, and wide maths and tables are not cut by their scroll boxes
+    page = offline.new_page()
+    page.goto(base + "16-robust-npid.html", wait_until="load")
+    page.emulate_media(media="print")
+    printed = page.evaluate("""() => ({
+      pre: [...document.querySelectorAll('article pre')].map(e => getComputedStyle(e).whiteSpace),
+      math: [...document.querySelectorAll('article div.math')].map(e => getComputedStyle(e).overflowX),
+      cells: [...document.querySelectorAll('article td')].slice(0, 50).map(e => getComputedStyle(e).whiteSpace),
+    })""")
+    page.close()
+    assert printed["pre"] and set(printed["pre"]) == {"pre-wrap"}, printed["pre"]
+    assert printed["math"] and set(printed["math"]) == {"visible"}, printed["math"]
+    assert "nowrap" not in printed["cells"], printed["cells"]
 
     record_property("book_pages", len(pages))
     print(f"book: {len(pages)} pages loaded offline in {seconds:.1f} s, {len(checked)} internal links checked, "

@@ -3,7 +3,9 @@
 ``python book/build.py [student|instructor]`` (``make book [EDITION=instructor]``)
     lays out a Jupyter Book project in ``build/book/src/`` from what is in ``notebooks/`` and
     builds it with ``jupyter-book build`` (Sphinx + myst-nb, notebooks never executed) into
-    ``build/book/html/`` (``index.html``, one page per notebook, a search page that works offline).
+    ``build/book/html/`` (``index.html``, one page per notebook, a search page that works offline;
+    its snippets need the site served over HTTP), the instructor edition into
+    ``build/book/instructor/html/`` so that it never replaces the student site.
 
 What is generated here, and from where (nothing is listed by hand):
 
@@ -11,8 +13,9 @@ What is generated here, and from where (nothing is listed by hand):
   a chapter's title is its notebook's first heading, followed in the table of contents by the
   paper section it teaches, read from the README's *Notebooks* table (its ``paper`` column, the
   one place that says it). A notebook without a README row stops the build with that message.
-* the landing page: the README's opening paragraphs, its *Two commands* and *Reading path*
-  sections, and a table of the chapters.
+* the landing page: the README's opening paragraphs, its *Reading path*, *Coursework* and *Two
+  commands* sections (its pointer to *Course site and apps* reworded), a table of the chapters,
+  and where to run it all: a clone of the suite's repository.
 * the edition: ``student`` (default) is built from nbgrader's release editions
   (``course/build.py assignments``, solutions and hidden tests removed). nbgrader's release
   clears every output; the outputs of the cells nbgrader left unchanged (same id, same source,
@@ -24,10 +27,12 @@ What is generated here, and from where (nothing is listed by hand):
   The widget state is not rendered: it would need ``@jupyter-widgets/html-manager`` and
   ipympl's front end from a CDN, and without a kernel the canvas would stay empty anyway.
 * cross-links: notebooks link to each other as JupyterLab does (``07-x.ipynb#Heading-text``);
-  each such anchor is rewritten to the heading's MyST anchor, and a link to a heading that does
-  not exist stops the build.
+  each such anchor is rewritten to the heading's MyST anchor (an ``<a id="x"></a>`` just above
+  a heading names that heading), and a link to a heading that does not exist stops the build.
+* code cells: nbval's ``# NBVAL_...`` directive lines are left out of the book's copy.
 * maths: MathJax 2.7 from the PyPI package ``jupyter-server-mathjax`` (pinned in
-  environment.txt), copied into the site; the pages load nothing from the web.
+  environment.txt), copied into the site; the pages load nothing from the web (see
+  ``native_mml_font_faces`` for the one font request its combined config would make).
 """
 from __future__ import annotations
 

@@ -3,7 +3,9 @@
 ``python book/build.py [student|instructor]`` (``make book [EDITION=instructor]``)
     lays out a Jupyter Book project in ``build/book/src/`` from what is in ``notebooks/`` and
     builds it with ``jupyter-book build`` (Sphinx + myst-nb, notebooks never executed) into
-    ``build/book/html/`` (``index.html``, one page per notebook, a search page that works offline).
+    ``build/book/html/`` (``index.html``, one page per notebook, a search page that works offline;
+    its snippets need the site served over HTTP), the instructor edition into
+    ``build/book/instructor/html/`` so that it never replaces the student site.
 
 What is generated here, and from where (nothing is listed by hand):
 
@@ -11,8 +13,9 @@ What is generated here, and from where (nothing is listed by hand):
   a chapter's title is its notebook's first heading, followed in the table of contents by the
   paper section it teaches, read from the README's *Notebooks* table (its ``paper`` column, the
   one place that says it). A notebook without a README row stops the build with that message.
-* the landing page: the README's opening paragraphs, its *Two commands* and *Reading path*
-  sections, and a table of the chapters.
+* the landing page: the README's opening paragraphs, its *Reading path*, *Coursework* and *Two
+  commands* sections (its pointer to *Course site and apps* reworded), a table of the chapters,
+  and where to run it all: a clone of the suite's repository.
 * the edition: ``student`` (default) is built from nbgrader's release editions
   (``course/build.py assignments``, solutions and hidden tests removed). nbgrader's release
   clears every output; the outputs of the cells nbgrader left unchanged (same id, same source,
@@ -24,10 +27,12 @@ What is generated here, and from where (nothing is listed by hand):
   The widget state is not rendered: it would need ``@jupyter-widgets/html-manager`` and
   ipympl's front end from a CDN, and without a kernel the canvas would stay empty anyway.
 * cross-links: notebooks link to each other as JupyterLab does (``07-x.ipynb#Heading-text``);
-  each such anchor is rewritten to the heading's MyST anchor, and a link to a heading that does
-  not exist stops the build.
+  each such anchor is rewritten to the heading's MyST anchor (an ``<a id="x"></a>`` just above
+  a heading names that heading), and a link to a heading that does not exist stops the build.
+* code cells: nbval's ``# NBVAL_...`` directive lines are left out of the book's copy.
 * maths: MathJax 2.7 from the PyPI package ``jupyter-server-mathjax`` (pinned in
-  environment.txt), copied into the site; the pages load nothing from the web.
+  environment.txt), copied into the site; the pages load nothing from the web (see
+  ``native_mml_font_faces`` for the one font request its combined config would make).
 """
 from __future__ import annotations
 
@@ -47,7 +52,8 @@ NOTEBOOKS = PROJECT / "notebooks"
 README = PROJECT / "README.md"
 OUT = PROJECT / "build" / "book"
 SRC = OUT / "src"
-HTML = OUT / "html"
+HTML = OUT / "html"  #: the student edition's site (make book)
+INSTRUCTOR_HTML = OUT / "instructor" / "html"  #: the instructor edition's, apart so it never replaces it
 COURSE = OUT / "course"  #: nbgrader course folder of the book's student edition (not build/course)
 EDITIONS = ("student", "instructor")
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
@@ -68,6 +74,12 @@ LIVE_NOTE = (
     "`{name}` (Voila: code hidden, sliders and figures live); or `make lab`, open the notebook and "
     "run all cells.\n```"
 )
+
+
+LIVE_NOTE_ABOVE = LIVE_NOTE.replace(
+    "This is the dashboard's static render at its default setting.",
+    "The dashboard's default setting is the figure above (its static render, the same picture, is not "
+    "repeated here).")
 
 
 @dataclass(frozen=True)
@@ -202,9 +214,26 @@ def myst_anchor(heading: str) -> str:
     return default_slugify(text)
 
 
+#: An anchor written into a notebook's Markdown just above a heading (whose text, maths or
+#: brackets in it, makes a poor JupyterLab anchor): ``<a id="section-6"></a>`` then ``## 6. ...``.
+HTML_ANCHOR = re.compile(r'<a id="([\w.-]+)"></a>\s*\n(?:\s*\n)*#{1,6}\s+(.+?)\s*$', re.M)
+
+
+def html_anchors(nb: dict) -> dict[str, str]:
+    """``{anchor: the heading just below it}`` of the notebook's ``<a id>`` anchors."""
+    return {m[1]: m[2] for c in nb["cells"] if c["cell_type"] == "markdown"
+            for m in HTML_ANCHOR.finditer("".join(c["source"]))}
+
+
 def rewrite_links(nbs: dict[str, dict]) -> int:
-    """Rewrite JupyterLab heading anchors (``x.ipynb#Some-heading``) to MyST's; return the count."""
-    anchors = {stem: {lab_anchor(h): myst_anchor(h) for h in headings(nb)} for stem, nb in nbs.items()}
+    """Rewrite JupyterLab heading anchors (``x.ipynb#Some-heading``) to MyST's; return the count.
+
+    An ``<a id="name"></a>`` just above a heading in the target notebook is an anchor too; the
+    book links the heading's own anchor (Sphinx resolves only those across pages).
+    """
+    anchors = {stem: {**{lab_anchor(h): myst_anchor(h) for h in headings(nb)},
+                      **{a: myst_anchor(h) for a, h in html_anchors(nb).items()}}
+               for stem, nb in nbs.items()}
     count = 0
     for stem, nb in nbs.items():
         def fix(m: re.Match) -> str:
@@ -216,7 +245,7 @@ def rewrite_links(nbs: dict[str, dict]) -> int:
             if anchor is None:
                 return m[0]
             if anchor not in anchors[tstem]:
-                raise BookError(f"book: {stem} links to #{anchor} in {tstem}, which has no such heading")
+                raise BookError(f"book: {stem} links to #{anchor} in {tstem}, which has no such heading or anchor")
             count += 1
             return f"]({target}#{anchors[tstem][anchor]})"
 
@@ -251,19 +280,69 @@ def tagged_display_maths(nbs: dict[str, dict]) -> int:
     return count
 
 
+#: nbval's directive comments (``# NBVAL_IGNORE_OUTPUT`` ...): for the test run, not for the reader.
+NBVAL_LINE = re.compile(r"^[ \t]*# *NBVAL_\w+[ \t]*\n?", re.M)
+
+
+def strip_nbval(nbs: dict[str, dict]) -> int:
+    """Drop nbval's directive lines from the book's copy of the code cells; return the count."""
+    count = 0
+    for nb in nbs.values():
+        for cell in nb["cells"]:
+            if cell["cell_type"] == "code":
+                text, n = NBVAL_LINE.subn("", "".join(cell["source"]))
+                cell["source"], count = text, count + n
+    return count
+
+
+#: Two figures look the same when their 120 x 80 grey thumbnails differ by less than this (0 to 1).
+SAME_FIGURE = 0.05
+
+
+def _thumb(png_b64: str):
+    import base64
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    im = Image.open(io.BytesIO(base64.b64decode(png_b64))).convert("RGBA")
+    flat = Image.new("RGBA", im.size, "white")
+    flat.alpha_composite(im)
+    return np.asarray(flat.convert("L").resize((120, 80), Image.LANCZOS), dtype=float) / 255
+
+
+def same_figure(a: str, b: str) -> bool:
+    """Whether two base64 PNGs show the same figure (drawn at other sizes or palettes)."""
+    return float(abs(_thumb(a) - _thumb(b)).mean()) < SAME_FIGURE
+
+
 def static_dashboards(nb: dict, name: str) -> int:
     """Drop the widget views (the snapshot stored with each stays) and say how to run it live."""
     found = 0
     cells = []
+    last_png = None  # the figure shown last above, with only Markdown after it
     for cell in nb["cells"]:
         cells.append(cell)
         outs = cell.get("outputs", [])
         if any(WIDGET_VIEW in o.get("data", {}) for o in outs):
+            note = LIVE_NOTE
             for o in outs:
-                o.get("data", {}).pop(WIDGET_VIEW, None)
+                data = o.get("data", {})
+                data.pop(WIDGET_VIEW, None)
+                # in JupyterLab the live dashboard stands where its snapshot is stored; in the book
+                # the snapshot would repeat a figure the notebook has just drawn at the same setting
+                if last_png and "image/png" in data and same_figure(last_png, data["image/png"]):
+                    del data["image/png"]
+                    note = LIVE_NOTE_ABOVE
+            cell["outputs"] = [o for o in outs if o.get("output_type") not in ("display_data", "execute_result")
+                               or set(o.get("data", {})) - {"text/plain"}]
             found += 1
             cells.append({"cell_type": "markdown", "id": f"npid-book-live-{found}", "metadata": {},
-                          "source": LIVE_NOTE.format(name=name)})
+                          "source": note.format(name=name)})
+        if cell["cell_type"] == "code":
+            pngs = [o["data"]["image/png"] for o in cell.get("outputs", []) if "image/png" in o.get("data", {})]
+            last_png = pngs[-1] if pngs else None
     nb["cells"] = cells
     nb["metadata"].pop("widgets", None)
     return found
@@ -293,7 +372,9 @@ def landing_page(chs: list[Chapter], edition: str) -> str:
 {intro}
 
 {edition_line} (`make book EDITION={other}` builds the {other} edition.) Every page shows the
-notebook's stored outputs; nothing was re-executed to build this site.
+notebook's stored outputs; nothing was re-executed to build this site. To run the notebooks,
+the exercises and the dashboards yourself you need a clone of the suite's repository (the
+folder holding `README.md`, `Makefile` and `notebooks/`); the commands below run inside it.
 
 ## Chapters
 
@@ -305,14 +386,50 @@ notebook's stored outputs; nothing was re-executed to build this site.
 
 {readme_section(readme, "Reading path")}
 
+## Coursework
+
+{readme_section(readme, "Coursework")}
+
 ## Running the suite
 
-{readme_section(readme, "Two commands")}
+{readme_section(readme, "Two commands").replace(SITE_AND_APPS, "(described below)")}
 
-The dashboards (12, 13) are shown here as their static render. To show them live without code,
-`make dashboards` serves them as Voila apps on 127.0.0.1 and prints their URLs; see
-*Course site and apps* in the README.
+{SITE_NOTE}
 """
+
+
+#: The README's pointer to its own section on the book and the apps, reworded on the landing page.
+SITE_AND_APPS = "(see *Course site and apps*)"
+SITE_NOTE = """`make book` builds this site into `build/book/html/` (`make book EDITION=instructor` into
+`build/book/instructor/html/`). The dashboards (12, 13) are shown here as their static render. To
+use them live without code, `make dashboards` serves them as Voila apps on 127.0.0.1 and prints
+their URLs; an app is the dashboard alone, without the notebook's derivation and exercises."""
+
+
+#: The ``@font-face`` rules of MathJax 2.7's NativeMML stylesheet, by their key there: family, weight.
+NATIVE_MML_FACES = {1: ("MathJax_Caligraphic", None), 2: ("MathJax_Caligraphic", "bold"), 3: ("MathJax_AMS", None),
+                    4: ("MathJax_Script", None), 5: ("MathJax_Fraktur", None), 6: ("MathJax_Fraktur", "bold")}
+
+
+def native_mml_font_faces() -> dict:
+    """NativeMML's TeX web-font faces, each pointed at the installed font of that name (no URL)."""
+    faces = {}
+    for key, (family, weight) in NATIVE_MML_FACES.items():
+        face = {"font-family": f"{family}-WEB", "src": f"local('{family}')"}
+        if weight:
+            face["font-weight"] = weight
+        faces[f"@font-face /*{key}*/"] = face
+    return faces
+
+
+def check_native_mml_faces(mathjax: Path) -> None:
+    """Stop the build if the shipped MathJax declares other NativeMML TeX faces than NATIVE_MML_FACES."""
+    text = (mathjax / "config" / MATHJAX_PATH.split("?config=")[1]).with_suffix(".js").read_text()
+    found = {int(k): (fam[:-len("-WEB")], w or None) for k, fam, w in re.findall(
+        r'"@font-face /\*(\d+)\*/":\{"font-family":"([^"]+)",(?:"font-weight":"(\w+)",)?src:"url', text)}
+    if found != NATIVE_MML_FACES:
+        raise BookError(f"book: MathJax's NativeMML font faces are {found}, book/build.py expects "
+                        f"{NATIVE_MML_FACES} (NATIVE_MML_FACES)")
 
 
 def config_yaml(edition: str) -> str:
@@ -324,6 +441,12 @@ def config_yaml(edition: str) -> str:
                      "scale": 92,  # STIX sits large beside the theme's text
                      "linebreaks": {"automatic": True}},  # long sympy results wrap, not cut off
         "CommonHTML": {"linebreaks": {"automatic": True}},
+        # the combined config also starts the NativeMML output jax (unused: HTML-CSS renders), and
+        # its stylesheet gives [mathvariant] and .MJX-tex-* elements TeX web fonts from
+        # fonts/HTML-CSS/TeX/otf/, which the package does not ship; the AssistiveMML extension's
+        # hidden MathML is such an element, and Chromium lays MathML out natively, so a \mathbb
+        # made it fetch MathJax_AMS-Regular.otf (404). Those faces take installed fonts only.
+        "NativeMML": {"styles": native_mml_font_faces()},
         "menuSettings": {"zoom": "None"},
         "showMathMenu": False,
         "messageStyle": "none",
@@ -343,6 +466,9 @@ def config_yaml(edition: str) -> str:
                 "use_repository_button": False, "show_toc_level": 2,
                 "search_bar_text": "Search this book...",
             },
+            # unset, the theme's page script starts from mode "" and logs "invalid theme mode"
+            # (pydata-sphinx-theme reads it from the context; sphinx-book-theme has no option for it)
+            "html_context": {"default_mode": "light"},
             # no _static/ folder in the source: Jupyter Book would add every .js found under the
             # static paths to every page (all of MathJax); _vendor/ is copied to _static/ as it is
             "html_static_path": ["_vendor"],
@@ -390,6 +516,7 @@ def lay_out(edition: str) -> list[Chapter]:
     nbs = student_editions(chs) if edition == "student" else instructor_editions(chs)
     rewrite_links(nbs)
     tagged_display_maths(nbs)
+    strip_nbval(nbs)
     if SRC.exists():
         shutil.rmtree(SRC)
     (SRC / "_vendor").mkdir(parents=True)
@@ -399,9 +526,15 @@ def lay_out(edition: str) -> list[Chapter]:
     (SRC / "index.md").write_text(landing_page(chs, edition))
     (SRC / "_config.yml").write_text(config_yaml(edition))
     (SRC / "_toc.yml").write_text(toc_yaml(chs))
+    check_native_mml_faces(mathjax_source())
     shutil.copytree(mathjax_source(), SRC / "_vendor" / MATHJAX_DIR)
     shutil.copy2(Path(__file__).with_name("npid-book.css"), SRC / "_vendor" / "npid-book.css")
     return chs
+
+
+def html_dir(edition: str) -> Path:
+    """Where the edition's site is written."""
+    return HTML if edition == "student" else INSTRUCTOR_HTML
 
 
 def build(edition: str = "student") -> Path:
@@ -420,19 +553,21 @@ def build(edition: str = "student") -> Path:
     if done.returncode != 0 or not (built / "index.html").exists():
         raise BookError(f"book: jupyter-book build failed (exit {done.returncode}); see {log}")
     warnings = [ln for ln in log.read_text().splitlines() if "WARNING" in ln]
-    if HTML.exists():
-        shutil.rmtree(HTML)
-    shutil.move(str(built), str(HTML))
-    (HTML / ".nojekyll").write_text("")  # GitHub Pages: serve _static/ as it is
-    missing = [ch.stem for ch in chs if not (HTML / f"{ch.stem}.html").exists()]
+    html = html_dir(edition)
+    if html.exists():
+        shutil.rmtree(html)
+    html.parent.mkdir(parents=True, exist_ok=True)
+    shutil.move(str(built), str(html))
+    (html / ".nojekyll").write_text("")  # GitHub Pages: serve _static/ as it is
+    missing = [ch.stem for ch in chs if not (html / f"{ch.stem}.html").exists()]
     if missing:
         raise BookError(f"book: no page written for {', '.join(missing)}; see {log}")
     for w in warnings:
         print(w)
     if warnings:
         raise BookError(f"book: Sphinx reported {len(warnings)} warning(s) (above); see {log}")
-    print(f"book: {edition} edition, {len(chs)} chapters, in {time.monotonic() - t0:.0f} s: {HTML / 'index.html'}")
-    return HTML / "index.html"
+    print(f"book: {edition} edition, {len(chs)} chapters, in {time.monotonic() - t0:.0f} s: {html / 'index.html'}")
+    return html / "index.html"
 
 
 def main(argv: list[str]) -> int:

@@ -10,7 +10,8 @@ every image has loaded (naturalWidth > 0); MathJax has typeset every formula, le
 in the text; every internal link resolves to a page that exists and, with a #fragment, to an
 element with that id. The table of contents lists every notebook in order with its paper section,
 the search page finds a term offline, the dashboards show their static snapshot and how to run
-them live, and the student edition holds no solution.
+them live, and the student edition holds no solution. No page makes the theme complain of its
+configuration ("invalid theme mode"), and in print media code wraps and wide maths is not clipped.
 """
 from __future__ import annotations
 
@@ -131,15 +132,22 @@ _PAGE_STATE_JS = """() => {
 RAW_TEX = re.compile(r"\$\$|\\\(|\\\)|\\\[|\\\]|\\begin\{|\\[A-Za-z]{2,}\b")
 
 
+#: Console messages of the theme's own that say its configuration is wrong.
+THEME_COMPLAINTS = ("invalid theme mode",)
+
+
 def _visit(context, url: str, shots: Path | None = None) -> dict:
     page = context.new_page()
     page.set_default_timeout(PAGE_TIMEOUT_MS)
+    complaints: list[str] = []
+    page.on("console", lambda m: complaints.append(m.text) if any(c in m.text for c in THEME_COMPLAINTS) else None)
     try:
         page.goto(url, wait_until="load")
         mathjax = page.evaluate(_MATHJAX_DONE_JS)
         page.wait_for_function("() => [...document.images].every(i => i.complete)")
         state = page.evaluate(_PAGE_STATE_JS)
         state["mathjax"] = mathjax
+        state["complaints"] = complaints
         if shots is not None:
             page.screenshot(path=str(shots), full_page=False)
         return state
@@ -164,6 +172,7 @@ def test_book_in_browser_offline(offline, site, tmp_path, record_property):
             assert st["mathjax"], f"{name} has maths but MathJax did not load"
             assert st["typeset"] >= st["mathNodes"], f"{name}: {st['mathNodes']} formulas, {st['typeset']} typeset"
         assert st["mathErrors"] == 0, f"{name}: {st['mathErrors']} MathJax errors"
+        assert not st["complaints"], f"{name}: the theme logged {st['complaints']}"
         raw = sorted({m[0] for m in RAW_TEX.finditer(st["text"])})
         assert not raw, f"{name}: raw TeX left in the text: {raw}"
     seconds = time.monotonic() - t0
@@ -231,6 +240,20 @@ def test_book_in_browser_offline(offline, site, tmp_path, record_property):
     page.close()
     assert any("Proposition 3" in h for h in hits), f"search for 'Proposition' found {hits}"
     assert offline.blocked == [] and offline.failed == [], (offline.blocked, offline.failed)
+
+    # print: code and printouts wrap, and wide maths and tables are not cut by their scroll boxes
+    page = offline.new_page()
+    page.goto(base + "16-robust-npid.html", wait_until="load")
+    page.emulate_media(media="print")
+    printed = page.evaluate("""() => ({
+      pre: [...document.querySelectorAll('article pre')].map(e => getComputedStyle(e).whiteSpace),
+      math: [...document.querySelectorAll('article div.math')].map(e => getComputedStyle(e).overflowX),
+      cells: [...document.querySelectorAll('article td')].slice(0, 50).map(e => getComputedStyle(e).whiteSpace),
+    })""")
+    page.close()
+    assert printed["pre"] and set(printed["pre"]) == {"pre-wrap"}, printed["pre"]
+    assert printed["math"] and set(printed["math"]) == {"visible"}, printed["math"]
+    assert "nowrap" not in printed["cells"], printed["cells"]
 
     record_property("book_pages", len(pages))
     print(f"book: {len(pages)} pages loaded offline in {seconds:.1f} s, {len(checked)} internal links checked, "

@@ -4,28 +4,18 @@ the landing page, the MathJax font faces, the apps of book/dashboards.py, and `m
 EDITION check (and that it checks nothing for other targets)."""
 from __future__ import annotations
 
-import importlib.util
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+from book_helpers import book_script
+
 REPO = Path(__file__).resolve().parents[1]
 
 
-def _book_module():
-    spec = importlib.util.spec_from_file_location("npid_book_build", REPO / "book" / "build.py")
-    mod = sys.modules.get(spec.name)
-    if mod is None:
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = mod
-        spec.loader.exec_module(mod)
-    return mod
-
-
-book = _book_module()
+book = book_script("build")
 
 
 def _nb(*cells) -> dict:
@@ -171,18 +161,8 @@ def test_a_snapshot_that_repeats_the_figure_above_is_not_shown_twice():
         assert left == pngs - repeated and ("the figure above" in notes[0]) == repeated, stem
 
 
-def _dashboards_module():
-    spec = importlib.util.spec_from_file_location("npid_book_dashboards", REPO / "book" / "dashboards.py")
-    mod = sys.modules.get(spec.name)
-    if mod is None:
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = mod
-        spec.loader.exec_module(mod)
-    return mod
-
-
 def test_an_app_is_the_dashboard_without_the_coursework(tmp_path):
-    dash = _dashboards_module()
+    dash = book_script("dashboards")
     apps = dash.build_apps(book.NOTEBOOKS, tmp_path / "apps")
     assert sorted(p.name for p in (tmp_path / "apps").iterdir()) == sorted(p.name for p in book.dashboards())
     for app in apps:
@@ -199,7 +179,7 @@ def test_an_app_is_the_dashboard_without_the_coursework(tmp_path):
 
 
 def test_an_app_keeps_the_cells_its_dashboard_needs_and_no_exercise():
-    dash = _dashboards_module()
+    dash = book_script("dashboards")
     view = {"output_type": "execute_result", "metadata": {}, "data": {book.WIDGET_VIEW: {"model_id": "a"}}}
     nb = _nb(_md("# 99 · T", "t"), _code("%matplotlib inline\nimport w", "s"), _md("## Derivation", "d"),
              _code("k = 2\nprint(k)", "k"), _code("unused = 3", "u"), _md("## The dashboard\n\nIt shows k.", "x"),

@@ -15,7 +15,6 @@ never asserted. The failing dashboard shows its error in the page.
 """
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import queue
@@ -23,13 +22,14 @@ import re
 import shutil
 import signal
 import subprocess
-import sys
 import threading
 import time
 import urllib.error
 import urllib.request
 
 import pytest
+
+from book_helpers import book_script
 
 from browser_harness import (NOTEBOOKS, READOUT_SELECTOR, REPO, NotebookPage, browser, changed_pixels,  # noqa: F401
                              drag_handle, free_port, median_ms)
@@ -45,26 +45,6 @@ BROKEN_MESSAGE = "this dashboard fails on purpose (test_browser_voila)"
 OTHER = "11-table2-friction-residual.ipynb"
 #: What only the coursework prints or says (an app holds none of it).
 COURSEWORK_TEXT = ("Exercise", "right.", "not yet", "Model answer", "Run All Cells", "BEGIN SOLUTION")
-
-
-def _book_module():
-    spec = importlib.util.spec_from_file_location("npid_book_build", REPO / "book" / "build.py")
-    mod = sys.modules.get(spec.name)
-    if mod is None:
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = mod
-        spec.loader.exec_module(mod)
-    return mod
-
-
-def _dashboards_module():
-    spec = importlib.util.spec_from_file_location("npid_book_dashboards", REPO / "book" / "dashboards.py")
-    mod = sys.modules.get(spec.name)
-    if mod is None:
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = mod
-        spec.loader.exec_module(mod)
-    return mod
 
 
 def _broken_notebook() -> dict:
@@ -87,7 +67,7 @@ def _broken_notebook() -> dict:
 @pytest.fixture(scope="module")
 def voila(tmp_path_factory):
     """(base URL, token, {notebook name: URL}, apps folder): `make dashboards` on a copy, stopped at the end."""
-    apps = _book_module().dashboards(NOTEBOOKS)
+    apps = book_script("build").dashboards(NOTEBOOKS)
     assert {"12", "13"} <= {p.name[:2] for p in apps}, f"dashboards found: {apps}"
     root = tmp_path_factory.mktemp("dashboards")
     for nb in apps:
@@ -223,7 +203,7 @@ def _first_code_lines(name: str) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("name", [p.name for p in _book_module().dashboards(NOTEBOOKS)])
+@pytest.mark.parametrize("name", [p.name for p in book_script("build").dashboards(NOTEBOOKS)])
 def test_dashboard_app_in_browser(voila, local_only, name, record_property):
     base, token, urls, apps_dir = voila
     prefix = name[:2]
@@ -252,7 +232,7 @@ def test_dashboard_app_in_browser(voila, local_only, name, record_property):
         assert top < page.viewport_size["height"], f"{name}: the dashboard starts {top:.0f} px down the page"
         labs = sorted({u.split("/labextensions/")[1].split("/static/")[0] for u in local_only.loaded
                        if "/labextensions/" in u and "/static/" in u})
-        assert not set(labs) & set(_dashboards_module().APP_WITHOUT), f"{name} loaded lab extensions {labs}"
+        assert not set(labs) & set(book_script("dashboards").APP_WITHOUT), f"{name} loaded lab extensions {labs}"
 
         canvas = nb.figure_canvas()
         before = canvas.screenshot()

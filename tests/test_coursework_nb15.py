@@ -32,10 +32,10 @@ def test_15_1_is_the_phase_margin_of_the_stiff_loop(capsys):
 
 
 def test_15_2_is_the_simulated_noise_command(capsys):
-    servo = ServoParams()
+    servo = ServoParams(noise_tach=nb15.NOISE_TACH_LEVELS * ServoParams().noise_tach)
     kp = 33.33 * 11
     run = simulate(Sinusoid(0.0, 1.0), K0=(2.778, kp, 100.0), m1=0.0, friction=False, quantization=False,
-                   noise=True, seed=5, duration=60.0)
+                   noise=True, seed=5, duration=60.0, servo=servo)
     rms = float(np.sqrt(np.mean(run.u[5000:] ** 2)))
     value = exercise("15.2").expected()
     assert value == pytest.approx(rms, rel=0.012)
@@ -43,9 +43,11 @@ def test_15_2_is_the_simulated_noise_command(capsys):
     assert check("15.2", float(f"{value:.3g}"))  # so is the H2 value to three digits
     assert servo.pot_lsb * kp < value  # more than the potentiometer noise through kp alone
     not_yet_without_answer(capsys, "15.2", servo.pot_lsb * kp, value)  # pot noise times kp only
-    # section 2's table (m1 = 2 and 5) stretched to m1 = 10 is not accepted
-    v2, v5 = (nb15._analysis(m).noise_rms_command_V for m in (2.0, 5.0))
-    not_yet_without_answer(capsys, "15.2", v5 + (v5 - v2) / 3.0 * 5.0, value)
+    # section 2's one-level total stretched in proportion to kp is not accepted
+    v5 = nb15._analysis(5.0).noise_rms_command_V
+    not_yet_without_answer(capsys, "15.2", v5 * 11.0 / 6.0, value)
+    # nor is the one-level answer at m1 = 10 (the tachometer's four levels ignored)
+    not_yet_without_answer(capsys, "15.2", nb15._analysis(10.0).noise_rms_command_V, value)
 
 
 def test_15_3_is_the_chatter_ratio_at_m1_2(capsys):

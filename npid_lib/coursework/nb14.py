@@ -70,8 +70,8 @@ def friction_when_left_out() -> str:
 
 EXERCISES = (
     Exercise("14.1", "number", si_equivalent_q0, rel=PRINTED_REL,
-             hint="section 3: multiplying x~ by c multiplies q1 by c, so k1 stays the same if q0 is multiplied "
-                  "by c too; how many arc-minutes is one radian?"),
+             hint="section 3: multiplying x~ by c multiplies q1 by c, so the SI q0 is the arc-minute q0 divided "
+                  "by c; how many arc-minutes is one radian?"),
     # the residual jumps by up to about 1 % as stick-slip events come and go, so roots found
     # another way differ by that much
     Exercise("14.2", "number", scale_fitted_on_m1_1, rel=1.5e-2,

@@ -20,6 +20,8 @@ from .feedback import Exercise
 PM_M1 = 5.0
 #: Exercise 15.2: the m1 whose noise-to-command RMS is asked for (beyond section 2's table: not interpolated).
 NOISE_M1 = 10.0
+#: Exercise 15.2: the tachometer's noise in ADC levels (a worn tachometer; the potentiometer keeps one level).
+NOISE_TACH_LEVELS = 4.0
 #: Exercise 15.3: the m1 at which the phase rule's chatter is compared with Eqn (35)'s (section 3 runs m1 = 5).
 CHATTER_M1 = 2.0
 #: Exercise 15.4: the remedies combined.
@@ -38,8 +40,10 @@ def phase_margin_deg() -> float:
 
 
 def noise_rms_command_V() -> float:
-    """RMS command from one ADC level of white noise on both sensors, kp = 33.33 (1 + NOISE_M1), 1 ms [V]."""
-    return _analysis(NOISE_M1).noise_rms_command_V
+    """RMS command from white noise of one ADC level on the potentiometer and NOISE_TACH_LEVELS on the
+    tachometer, kp = 33.33 (1 + NOISE_M1), sampled at 1 ms [V]."""
+    s = ServoParams()
+    return analyse_gain(NOISE_M1, s.pot_lsb, NOISE_TACH_LEVELS * s.tach_lsb).noise_rms_command_V
 
 
 def phase_rule_chatter_ratio() -> float:
@@ -61,10 +65,11 @@ EXERCISES = (
                   "and take the phase margin of control.stability_margins (degrees); the loop is broken at "
                   "the plant input, and it is the continuous loop that is asked for."),
     Exercise("15.2", "number", noise_rms_command_V, rel=0.012,
-             hint="either the H2 gains of section 2 (analyse_gain(m1, pot noise, tach noise).noise_rms_command_V) "
-                  "or a seeded run of at least 60 s with a zero reference, friction and quantization off and "
-                  "noise on (K0 with kp raised, m1 = 0): the RMS of u after the transient, in volts. Section 2's "
-                  "table stops at m1 = 5; stretching it is not accurate enough."),
+             hint="either the H2 gains of section 2 (analyse_gain(m1, pot noise, tach noise).noise_rms_command_V, "
+                  "each noise as a standard deviation in rad and rad/s) or a seeded run of at least 60 s with a "
+                  "zero reference, friction and quantization off and noise on (K0 with kp raised, m1 = 0, "
+                  "servo=ServoParams(noise_tach=...)): the RMS of u after the transient, in volts. The two "
+                  "sensors' contributions add as powers, and only the potentiometer's grows with kp."),
     Exercise("15.3", "number", phase_rule_chatter_ratio, rel=5e-3,
              hint="run figure4_run(ControllerParams(law=..., m1=2.0)) for law 'phase_eqn3' and 'smoothed_eqn35' "
                   "and divide the first run_summary(...)['chatter_V'] by the second (a ratio, not a difference; "

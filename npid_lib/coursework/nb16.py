@@ -75,7 +75,7 @@ EXERCISES = (
                   "either plane? Compare norm-1 matrices as in section 2."),
     Exercise("16.4", "number", max_share_certified_scale, rel=5e-3,  # three figures
              hint="boxes about the same centre are nested: bisect on rho with the vertex check of "
-                  "robust.TABLE1_BOX.scaled(rho) for the max-share P (section 6), starting from an "
+                  "robust.TABLE1_BOX.scaled(rho) for the max-share P (section 6b), starting from an "
                   "interval where the check passes at one end and fails at the other; three figures."),
     Exercise("16.5", "number", closest_share_at_margin, rel=2e-3,
              hint="the LMI of section 6 with the right-hand side 0.5 * np.eye(3), the objective "

@@ -23,12 +23,15 @@ from __future__ import annotations
 
 import json
 import os
+import queue
+import re
 import shutil
 import signal
 import socket
 import statistics
 import subprocess
 import sys
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -309,6 +312,34 @@ class NotebookPage:
         st = self.page.evaluate("() => window.__npidTiming")
         self.last_text_ms = float("nan") if st["tText"] is None else float(st["tText"] - st["t0"])
         return float(st["t1"] - st["t0"])
+
+
+def printed_matches(proc: subprocess.Popen, pattern: str, count: int, deadline: float, log: list) -> list:
+    """Regex matches of ``pattern`` in the lines ``proc`` prints, until ``count`` are found, its output
+    ends or ``time.monotonic()`` passes ``deadline``; every line read is appended to ``log``.
+
+    A thread reads the output, so a server that never prints its URL fails the test instead of
+    hanging it.
+    """
+    lines: queue.Queue = queue.Queue()
+
+    def reader():
+        for ln in proc.stdout:
+            lines.put(ln)
+        lines.put("")
+
+    threading.Thread(target=reader, daemon=True).start()
+    found = []
+    while len(found) < count and time.monotonic() < deadline:
+        try:
+            line = lines.get(timeout=max(0.01, deadline - time.monotonic()))
+        except queue.Empty:
+            break
+        if not line:
+            break
+        log.append(line)
+        found += list(re.finditer(pattern, line))
+    return found
 
 
 def open_and_run(browser, server: JupyterLabServer, name: str, timeout_s: float = NOTEBOOK_RUN_TIMEOUT_S) -> NotebookPage:

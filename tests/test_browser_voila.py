@@ -17,12 +17,9 @@ from __future__ import annotations
 
 import json
 import os
-import queue
-import re
 import shutil
 import signal
 import subprocess
-import threading
 import time
 import urllib.error
 import urllib.request
@@ -32,7 +29,7 @@ import pytest
 from book_helpers import book_script
 
 from browser_harness import (NOTEBOOKS, READOUT_SELECTOR, REPO, NotebookPage, browser, changed_pixels,  # noqa: F401
-                             drag_handle, free_port, median_ms)
+                             drag_handle, free_port, median_ms, printed_matches)
 
 APP_READY_S = 30.0
 #: Served by Voila from the "npid" template (book/voila-template/), not from a CDN.
@@ -83,28 +80,11 @@ def voila(tmp_path_factory):
                              f"APPS_DIR={apps_dir}"],
                             cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
-    lines: queue.Queue = queue.Queue()
     log: list[str] = []
-
-    def reader():
-        for ln in proc.stdout:
-            lines.put(ln)
-        lines.put("")
-
-    threading.Thread(target=reader, daemon=True).start()
     try:
-        urls, deadline = {}, time.monotonic() + 60
-        while len(urls) < len(apps) + 1 and time.monotonic() < deadline:
-            try:
-                line = lines.get(timeout=max(0.01, deadline - time.monotonic()))
-            except queue.Empty:
-                break
-            if not line:
-                break
-            log.append(line)
-            m = re.search(rf"(http://127\.0\.0\.1:{port}/voila/render/([\w.-]+\.ipynb)\?token=([0-9a-f]+))", line)
-            if m:
-                urls[m[2]] = m[1]
+        deadline = time.monotonic() + 60
+        pattern = rf"(http://127\.0\.0\.1:{port}/voila/render/([\w.-]+\.ipynb)\?token=([0-9a-f]+))"
+        urls = {m[2]: m[1] for m in printed_matches(proc, pattern, len(apps) + 1, deadline, log)}
         assert sorted(urls) == sorted([p.name for p in apps] + [BROKEN]), \
             "make dashboards did not print the apps' URLs:\n" + "".join(log)
         token = next(iter(urls.values())).split("token=")[1]

@@ -8,11 +8,8 @@ from __future__ import annotations
 
 import json
 import os
-import queue
-import re
 import signal
 import subprocess
-import threading
 import time
 import urllib.error
 import urllib.request
@@ -20,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from browser_harness import free_port
+from browser_harness import free_port, printed_matches
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -40,26 +37,8 @@ def test_make_lab_serves_the_notebooks_on_loopback(tmp_path):
     log = []
     try:
         deadline = time.monotonic() + 60
-        url = None
-        # Read by a thread, so that a server that never prints the URL fails the test instead of hanging it.
-        lines: queue.Queue = queue.Queue()
-
-        def reader():
-            for ln in proc.stdout:
-                lines.put(ln)
-            lines.put("")
-
-        threading.Thread(target=reader, daemon=True).start()
-        while time.monotonic() < deadline and url is None:
-            try:
-                line = lines.get(timeout=max(0.01, deadline - time.monotonic()))
-            except queue.Empty:
-                break
-            if not line:
-                break
-            log.append(line)
-            m = re.search(rf"(http://127\.0\.0\.1:{port}/lab\?token=[0-9a-f]+)", line)
-            url = m and m[1]
+        found = printed_matches(proc, rf"(http://127\.0\.0\.1:{port}/lab\?token=[0-9a-f]+)", 1, deadline, log)
+        url = found[0][1] if found else None
         assert url, "no URL printed by make lab:\n" + "".join(log[-30:])
         token = url.split("token=")[1]
         status = None

@@ -17,10 +17,8 @@ from __future__ import annotations
 
 import functools
 import http.server
-import importlib.util
 import json
 import re
-import sys
 import threading
 import time
 import urllib.error
@@ -30,6 +28,8 @@ from pathlib import Path
 
 import pytest
 
+from book_helpers import book_script
+
 from browser_harness import REPO, browser, free_port  # noqa: F401 (fixture)
 
 HTML = REPO / "build" / "book" / "html"
@@ -38,15 +38,7 @@ PAGE_TIMEOUT_MS = 30000
 LOCAL_SCHEMES = ("about:", "data:", "blob:")
 
 
-def _book_module():
-    spec = importlib.util.spec_from_file_location("npid_book_build", REPO / "book" / "build.py")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod  # dataclasses look their module up there
-    spec.loader.exec_module(mod)
-    return mod
-
-
-book = _book_module()
+book = book_script("build")
 
 
 def _stale() -> bool:

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import root_scalar
 
+from .. import _checks
 from ..paper import published
 from ..servo.loop import simulate, simulate_batch
 from ..servo.metrics import residual
@@ -161,7 +162,13 @@ class Model:
     noise_lsb: float = 1.0
 
     def __post_init__(self) -> None:
-        given = dict(self.readings)
+        for name in ("coulomb_scale", "static_ratio", "noise_lsb"):
+            object.__setattr__(self, name, _checks.positive(name, getattr(self, name)))
+        pairs = () if isinstance(self.readings, str) else tuple(self.readings)
+        if isinstance(self.readings, str) or not all(
+                isinstance(p, (tuple, list)) and len(p) == 2 and all(isinstance(v, str) for v in p) for p in pairs):
+            raise ValueError(f"readings: expected (choice, reading) pairs of strings, got {self.readings!r}")
+        given = dict(pairs)
         full = {c: given.pop(c, TABLE1_READINGS[c]) for c in CHOICES}
         if given:
             raise ValueError(f"readings: unknown choice {sorted(given)[0]!r}; expected one of {list(CHOICES)}")

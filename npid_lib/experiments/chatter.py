@@ -44,6 +44,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .. import _checks
 from ..paper import published
 from ..servo.controller import ControllerParams
 from ..servo.metrics import chatter_index
@@ -190,6 +191,7 @@ class ChatterStudy:
 
 def chatter_study(max_error_price: float = MAX_ERROR_PRICE) -> ChatterStudy:
     """Measure every remedy and combination at the Figure 4 setting (see the module docstring)."""
+    max_error_price = _checks.nonnegative("max_error_price", max_error_price)
     base_run = remedied_run(())
     c0, e0 = chatter_on_grid(base_run), _rms_error(base_run)
 

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import scipy.optimize
 
+from .. import _checks
 from ..paper import published
 from ..servo.controller import ControllerParams
 from ..servo.loop import simulate
@@ -207,7 +208,9 @@ def run_controller(name: str, freq=FREQUENCIES_RAD_S, ctrl: ControllerParams | N
     ``ctrl`` runs a controller outside :data:`CONTROLLER_NAMES` under the label ``name``.
     """
     ctrl = controller(name) if ctrl is None else ctrl
-    freqs = np.atleast_1d(np.asarray(freq, dtype=float)).ravel()
+    freqs = np.atleast_1d(_checks.finite_array("freq", freq)).ravel()
+    for w in freqs:
+        _checks.positive("freq", w)
 
     def metrics(w: float) -> dict:
         return steady_state_metrics(simulate(freq=float(w), amplitude=AMPLITUDE_RAD, duration=DURATION_S,
@@ -283,16 +286,20 @@ class MatchedError:
                 "linear": self.linear.as_dict(), "npid": self.npid.as_dict(), "evaluations": self.evaluations}
 
 
-@functools.lru_cache(maxsize=1)
 def matched_error_gain(bracket=MATCH_BRACKET_M1, xtol: float = MATCH_XTOL_M1) -> MatchedError:
     """The m1 of linear high gain whose Figure 4 RMS error equals Eqn (35)'s, both run in full.
 
     Brent's method on m1 within ``bracket`` (the error falls with m1: at the ends it is above
     and below Eqn 35's) to ``xtol``.
     """
-    lo, hi = (float(v) for v in bracket)
-    if not 0.0 <= lo < hi:
-        raise ValueError(f"bracket: expected 0 <= low < high, got {bracket!r}")
+    b = _checks.finite_array("bracket", bracket).ravel()
+    if b.shape != (2,) or not 0.0 <= b[0] < b[1]:
+        raise ValueError(f"bracket: expected (low, high) with 0 <= low < high, got {bracket!r}")
+    return _matched_error_gain(float(b[0]), float(b[1]), _checks.positive("xtol", xtol))
+
+
+@functools.lru_cache(maxsize=1)
+def _matched_error_gain(lo: float, hi: float, xtol: float) -> MatchedError:
     npid = run_controller("smoothed_eqn35")
     target = npid.figure4_rms_error_rad
     calls = [0]

@@ -60,9 +60,6 @@ import numpy as np
 LAWS = ("smoothed_eqn35", "switched_eqn17", "phase_eqn3", "shahruz_schwartz_eqn2")
 #: The laws that switch on q1 of Eqn (35) (the q1 remedies apply to them).
 Q1_LAWS = ("smoothed_eqn35", "switched_eqn17")
-#: Each law's equation in the paper.
-LAW_EQUATIONS = {"smoothed_eqn35": "Eqn (35)", "switched_eqn17": "Eqn (17)", "phase_eqn3": "Eqn (3)",
-                 "shahruz_schwartz_eqn2": "Eqn (2)"}
 #: Shahruz-Schwartz parameters (used only by Eqn 2) and the laws each remedy applies to.
 SS_FIELDS = ("ss_mu", "ss_g_p", "ss_lambda")
 REMEDY_LAWS = {"dead_zone_e": LAWS, "dead_zone_q1": Q1_LAWS, "hysteresis_q1": Q1_LAWS,

@@ -65,6 +65,11 @@ def high_gain_K0(m1: float, K0=K0_PRINTED) -> np.ndarray:
     return K
 
 
+def _plant(a0, b) -> tuple[float, float]:
+    """The plant's pole a0 [1/s] and input gain b [rad/(V s^2)] of Eqn (33), each checked > 0."""
+    return _checks.positive("a0", a0), _checks.positive("b", b)
+
+
 def _closed_loop(K, ts: float | None, a0: float, b: float):
     """Closed loop with inputs [rdot, r, n_pot, n_tach] and outputs [y, u, e]; states [v, y, z].
 
@@ -72,6 +77,7 @@ def _closed_loop(K, ts: float | None, a0: float, b: float):
     """
     import control
 
+    a0, b = _plant(a0, b)
     kd, kp, ki = K
     # u = kd (rdot - v - nv) + kp (r - y - np) + ki z,  z' = r - y - np
     Ku = np.array([[-kd, -kp, ki]])
@@ -120,6 +126,7 @@ def loop_transfer_function(K, ts: float | None = None, delay_samples: int = 0, a
 
     K = _checks.row("K", K, 3).ravel()
     d = _checks.integer("delay_samples", delay_samples, 0)
+    a0, b = _plant(a0, b)
     if d and ts is None:
         raise ValueError("delay_samples: a delay in samples needs a sample period ts")
     kd, kp, ki = K
@@ -214,7 +221,10 @@ def disturbance_response(K, a0: float = A0, b: float = B_PRINTED, d_V: float = D
     import control
 
     kd, kp, ki = _checks.row("K", K, 3).ravel()
-    t = np.arange(0.0, _checks.positive("horizon_s", horizon_s) + dt_s / 2, _checks.positive("dt_s", dt_s))
+    a0, b = _plant(a0, b)
+    d_V = _checks.finite_scalar("d_V", d_V)
+    dt_s = _checks.positive("dt_s", dt_s)
+    t = np.arange(0.0, _checks.positive("horizon_s", horizon_s) + dt_s / 2, dt_s)
     g = control.tf([b * d_V, 0.0], [1.0, a0 + b * kd, b * kp, b * ki])
     return t, np.asarray(control.step_response(g, T=t).outputs, dtype=float).ravel()
 

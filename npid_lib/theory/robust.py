@@ -225,10 +225,19 @@ class VertexCheck:
         return float(self.min_eigenvalues.min())
 
 
-def vertex_check(P, box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED) -> VertexCheck:
-    """The exact box test: lambda_min(Q_L) at the four vertices of ``box`` (see the module docstring)."""
+def _check_box(box) -> None:
     if not isinstance(box, UncertaintyBox):
         raise ValueError(f"box: expected an UncertaintyBox, got {type(box).__name__}")
+
+
+def _check_solver(solver) -> None:
+    if solver not in LMI_SOLVERS:
+        raise ValueError(f"solver: expected one of {LMI_SOLVERS}, got {solver!r}")
+
+
+def vertex_check(P, box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED) -> VertexCheck:
+    """The exact box test: lambda_min(Q_L) at the four vertices of ``box`` (see the module docstring)."""
+    _check_box(box)
     v = box.vertices()
     return VertexCheck(v, lyapunov_margin(P, v[:, 0], v[:, 1], K0))
 
@@ -241,7 +250,9 @@ def certified_scale(P, box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED, r
     Returns 0 when the centre itself is not certified and ``rho_max`` when the box of that
     scale still is.
     """
+    _check_box(box)
     rho_max = _checks.positive("rho_max", rho_max)
+    tol = _checks.positive("tol", tol)
     if not vertex_check(P, box.scaled(0.0), K0).certifies_box:
         return 0.0
     lim = min(rho_max, (1 - 1e-9) * min(box.a0 / box.da0 if box.da0 else math.inf,
@@ -345,13 +356,11 @@ def robust_lmi(box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED, K1=srv02b
     """
     import cvxpy as cp
 
-    if not isinstance(box, UncertaintyBox):
-        raise ValueError(f"box: expected an UncertaintyBox, got {type(box).__name__}")
+    _check_box(box)
     margin = _checks.positive("margin", margin)
     if objective not in LMI_OBJECTIVES:
         raise ValueError(f"objective: expected one of {LMI_OBJECTIVES}, got {objective!r}")
-    if solver not in LMI_SOLVERS:
-        raise ValueError(f"solver: expected one of {LMI_SOLVERS}, got {solver!r}")
+    _check_solver(solver)
     target_scale = margin if target_scale is None else _checks.positive("target_scale", target_scale)
     K0 = _checks.row("K0", K0, 3).ravel()
     nominal = paper_design(K0=K0, K_high=(K1,))
@@ -454,15 +463,13 @@ def robust_max_share(box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED, K1=
     """
     import cvxpy as cp
 
-    if not isinstance(box, UncertaintyBox):
-        raise ValueError(f"box: expected an UncertaintyBox, got {type(box).__name__}")
+    _check_box(box)
     margin = _checks.positive("margin", margin)
     backoff = _checks.positive("backoff", backoff)
     if backoff >= 0.5:
         raise ValueError(f"backoff: expected a share below 0.5, got {backoff:g}")
     angle_tol = _checks.positive("angle_tol", angle_tol)
-    if solver not in LMI_SOLVERS:
-        raise ValueError(f"solver: expected one of {LMI_SOLVERS}, got {solver!r}")
+    _check_solver(solver)
     K0 = _checks.row("K0", K0, 3).ravel()
     k = _checks.row("K1", K1, 3).ravel()
     k = k / np.linalg.norm(k)
@@ -511,6 +518,8 @@ def lmi_feasible_scale(box: UncertaintyBox = TABLE1_BOX, K0=srv02b.K0_PRINTED, r
     """
     import cvxpy as cp
 
+    _check_box(box)
+    _check_solver(solver)
     rho_max = _checks.positive("rho_max", rho_max)
     tol = _checks.positive("tol", tol)
     K0 = _checks.row("K0", K0, 3).ravel()
